@@ -4,7 +4,7 @@
 //! = Y(q, q̇, q̇_r, q̈_r) · π of the symbolic model with q̇_r ≠ q̇.
 
 use symdyn::dynamics::{SymbolicModel, rnea};
-use symdyn::model::RobotModel;
+use symdyn_model::RobotModel;
 use symdyn::robot::sampling::{random_state, seeded};
 use symdyn_tests::{builtin, relative_error};
 

@@ -6,7 +6,7 @@ use generated::{Panda, Puma560};
 use nalgebra::DMatrix;
 use std::hint::black_box;
 use symdyn::dynamics::rnea::Workspace;
-use symdyn::model::RobotModel;
+use symdyn_model::RobotModel;
 use symdyn::robot::Robot;
 
 fn bench_robot<const N: usize, const B: usize>(c: &mut Criterion, name: &str, model: &impl RobotModel<N, B>) {

@@ -1,6 +1,6 @@
 //! The dynamic models of the built-in robots (`symdyn list`), as emitted by `symdyn gen`: one module per robot, each
 //! a unit type with the model's constants and nonrecursive, allocation-free functions on fixed-size arrays, and its
-//! implementation of [`symdyn::model::RobotModel`].
+//! implementation of [`symdyn_model::RobotModel`].
 //!
 //! The robot modules are generated files: never edit them by hand. After a change to the generator or to a robot
 //! description, regenerate all of them with the one command
@@ -15,7 +15,7 @@
 //!
 //! ```
 //! use generated::Scara;
-//! use symdyn::model::RobotModel;
+//! use symdyn_model::RobotModel;
 //!
 //! // The forward dynamics undoes the inverse dynamics (tests/generated_models.rs checks this at random states).
 //! let beta = Scara.nominal_base_parameters();

@@ -11129,7 +11129,7 @@ impl Panda {
         if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
     }
 }
-impl symdyn::model::RobotModel<7, 62> for Panda {
+impl symdyn_model::RobotModel<7, 62> for Panda {
     fn name(&self) -> &'static str {
         Panda::NAME
     }

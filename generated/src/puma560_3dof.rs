@@ -1731,7 +1731,7 @@ impl Puma5603Dof {
         if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
     }
 }
-impl symdyn::model::RobotModel<3, 25> for Puma5603Dof {
+impl symdyn_model::RobotModel<3, 25> for Puma5603Dof {
     fn name(&self) -> &'static str {
         Puma5603Dof::NAME
     }

@@ -7482,7 +7482,7 @@ impl Puma560 {
         if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
     }
 }
-impl symdyn::model::RobotModel<6, 52> for Puma560 {
+impl symdyn_model::RobotModel<6, 52> for Puma560 {
     fn name(&self) -> &'static str {
         Puma560::NAME
     }

@@ -965,7 +965,7 @@ impl Scara {
         if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
     }
 }
-impl symdyn::model::RobotModel<4, 15> for Scara {
+impl symdyn_model::RobotModel<4, 15> for Scara {
     fn name(&self) -> &'static str {
         Scara::NAME
     }

@@ -18,13 +18,13 @@
 //! The expansion is `pub struct TypeName;`, `impl TypeName { … }` with the description's constants (`DOF`, `BASE`,
 //! `JOINT_NAMES`, `BASE_PARAMETERS`, …) and the functions `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
 //! `inverse_dynamics`, `slotine_li_regressor`, `base_parameters`, `forward_dynamics`, a private helper `fn sign`,
-//! and `impl symdyn::model::RobotModel<N, B> for TypeName`. So the calling crate depends on `symdyn` (and on
+//! and `impl symdyn_model::RobotModel<N, B> for TypeName`. So the calling crate depends on `symdyn-model` (and on
 //! `libm` with `no_std`), and each module holds at most one model (the helper's name would clash).
 //!
 //! A file-based model, evaluated (the description is the paper's SCARA shipped with symdyn):
 //!
 //! ```
-//! use symdyn::model::RobotModel;
+//! use symdyn_model::RobotModel;
 //!
 //! symdyn_macros::robot_model!(Scara, "../robots/descriptions/scara.toml");
 //!

@@ -3,7 +3,7 @@
 //!
 //! Run with `cargo run -p use-macro`.
 
-use symdyn::model::RobotModel;
+use symdyn_model::RobotModel;
 use symdyn_macros::robot_model;
 
 // The planar two-link arm of `two_link.toml` (relative to this crate's Cargo.toml).

@@ -314,7 +314,7 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
         quote!()
     } else {
         quote! {
-            impl symdyn::model::RobotModel<#nl, #bl> for #ty {
+            impl symdyn_model::RobotModel<#nl, #bl> for #ty {
                 fn name(&self) -> &'static str { #ty::NAME }
                 fn joint_names(&self) -> [&'static str; #nl] { #ty::JOINT_NAMES }
                 fn base_parameter_names(&self) -> [&'static str; #bl] { #ty::BASE_PARAMETER_NAMES }
