@@ -3,8 +3,8 @@
 //!
 //! Run with `cargo run -p use-macro`.
 
-use symdyn_model::RobotModel;
 use symdyn_macros::robot_model;
+use symdyn_model::RobotModel;
 
 // The planar two-link arm of `two_link.toml` (relative to this crate's Cargo.toml).
 robot_model!(TwoLink, "two_link.toml");
