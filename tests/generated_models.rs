@@ -4,8 +4,8 @@
 //! = Y(q, q̇, q̇_r, q̈_r) · π of the symbolic model with q̇_r ≠ q̇.
 
 use symdyn::dynamics::{SymbolicModel, rnea};
-use symdyn_model::RobotModel;
 use symdyn::robot::sampling::{random_state, seeded};
+use symdyn_model::RobotModel;
 use symdyn_tests::{builtin, relative_error};
 
 const STATES: usize = 100;
@@ -15,7 +15,7 @@ const TOL: f64 = 1e-10;
 const FLOOR: f64 = 1e-9;
 
 /// The built-in robots with their generated models; `every_builtin_robot_is_checked` keeps the list complete.
-const CHECKED: &[&str] = &["scara", "puma560", "puma560_3dof", "panda", "puma560_urdf"];
+const CHECKED: &[&str] = &["scara", "puma560", "puma560_3dof", "panda", "puma560_urdf", "emps"];
 
 fn array<const N: usize>(v: &[f64]) -> [f64; N] {
     v.try_into().unwrap_or_else(|_| panic!("a state of {} entries for a model of {N} joints", v.len()))
@@ -106,6 +106,11 @@ fn panda_matches_the_library() {
 #[test]
 fn puma560_urdf_matches_the_library() {
     check(&generated::Puma560Urdf, "puma560_urdf", &generated::Puma560Urdf::STANDARD_PARAMETERS, 45);
+}
+
+#[test]
+fn emps_matches_the_library() {
+    check(&generated::Emps, "emps", &generated::Emps::STANDARD_PARAMETERS, 46);
 }
 
 #[test]

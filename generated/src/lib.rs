@@ -45,6 +45,11 @@ pub mod panda;
 #[rustfmt::skip]
 pub mod puma560_urdf;
 
+/// The EMPS benchmark axis: one prismatic joint with mass and friction.
+#[rustfmt::skip]
+pub mod emps;
+
+pub use emps::Emps;
 pub use panda::Panda;
 pub use puma560::Puma560;
 pub use puma560_3dof::Puma5603Dof;

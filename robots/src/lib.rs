@@ -41,6 +41,7 @@ pub const ALL: &[Description] = &[
     ),
     description!("panda", "panda.toml", "7-DOF arm with the Franka Emika Panda geometry (modified DH)"),
     description!("puma560_urdf", "puma560.urdf", "PUMA 560 written as URDF (the same robot as `puma560`)"),
+    description!("emps", "emps.toml", "EMPS benchmark axis: one horizontal prismatic joint with mass and friction"),
 ];
 
 /// The description called `name`, if built in.
