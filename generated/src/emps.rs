@@ -209,6 +209,12 @@ impl symdyn_model::RobotModel<1, 4> for Emps {
     fn standard_parameter_count(&self) -> usize {
         Emps::STANDARD
     }
+    fn standard_parameter_names(&self) -> &'static [&'static str] {
+        &Emps::STANDARD_PARAMETER_NAMES
+    }
+    fn nominal_standard_parameters(&self) -> &'static [f64] {
+        &Emps::STANDARD_PARAMETERS
+    }
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 4]> {
         let pi: &[f64; 13] = pi.try_into().ok()?;
         Some(Emps::base_parameters(pi))

@@ -11192,6 +11192,12 @@ impl symdyn_model::RobotModel<7, 62> for Panda {
     fn standard_parameter_count(&self) -> usize {
         Panda::STANDARD
     }
+    fn standard_parameter_names(&self) -> &'static [&'static str] {
+        &Panda::STANDARD_PARAMETER_NAMES
+    }
+    fn nominal_standard_parameters(&self) -> &'static [f64] {
+        &Panda::STANDARD_PARAMETERS
+    }
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 62]> {
         let pi: &[f64; 91] = pi.try_into().ok()?;
         Some(Panda::base_parameters(pi))

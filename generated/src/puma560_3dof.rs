@@ -1794,6 +1794,12 @@ impl symdyn_model::RobotModel<3, 25> for Puma5603Dof {
     fn standard_parameter_count(&self) -> usize {
         Puma5603Dof::STANDARD
     }
+    fn standard_parameter_names(&self) -> &'static [&'static str] {
+        &Puma5603Dof::STANDARD_PARAMETER_NAMES
+    }
+    fn nominal_standard_parameters(&self) -> &'static [f64] {
+        &Puma5603Dof::STANDARD_PARAMETERS
+    }
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 25]> {
         let pi: &[f64; 42] = pi.try_into().ok()?;
         Some(Puma5603Dof::base_parameters(pi))

@@ -7545,6 +7545,12 @@ impl symdyn_model::RobotModel<6, 52> for Puma560 {
     fn standard_parameter_count(&self) -> usize {
         Puma560::STANDARD
     }
+    fn standard_parameter_names(&self) -> &'static [&'static str] {
+        &Puma560::STANDARD_PARAMETER_NAMES
+    }
+    fn nominal_standard_parameters(&self) -> &'static [f64] {
+        &Puma560::STANDARD_PARAMETERS
+    }
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 52]> {
         let pi: &[f64; 78] = pi.try_into().ok()?;
         Some(Puma560::base_parameters(pi))

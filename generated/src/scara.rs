@@ -1028,6 +1028,12 @@ impl symdyn_model::RobotModel<4, 15> for Scara {
     fn standard_parameter_count(&self) -> usize {
         Scara::STANDARD
     }
+    fn standard_parameter_names(&self) -> &'static [&'static str] {
+        &Scara::STANDARD_PARAMETER_NAMES
+    }
+    fn nominal_standard_parameters(&self) -> &'static [f64] {
+        &Scara::STANDARD_PARAMETERS
+    }
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 15]> {
         let pi: &[f64; 48] = pi.try_into().ok()?;
         Some(Scara::base_parameters(pi))

@@ -39,6 +39,12 @@ pub trait RobotModel<const N: usize, const B: usize> {
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N], beta: &[f64; B]) -> [f64; N];
     /// Number of standard parameters.
     fn standard_parameter_count(&self) -> usize;
+    /// Standard parameter names: per link `XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj` (link frame, Khalil's order),
+    /// then joint by joint the drive terms present in the model (`IAj FVj FCj FOj`), in the order of
+    /// [`RobotModel::base_parameters_of`]'s argument.
+    fn standard_parameter_names(&self) -> &'static [&'static str];
+    /// The description's standard parameters, in the order of [`RobotModel::standard_parameter_names`].
+    fn nominal_standard_parameters(&self) -> &'static [f64];
     /// The base parameters of a standard parameter vector, or `None` if its length is not
     /// [`RobotModel::standard_parameter_count`].
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; B]>;

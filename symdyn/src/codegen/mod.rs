@@ -336,6 +336,8 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
                     #ty::forward_dynamics(q, qd, tau, beta)
                 }
                 fn standard_parameter_count(&self) -> usize { #ty::STANDARD }
+                fn standard_parameter_names(&self) -> &'static [&'static str] { &#ty::STANDARD_PARAMETER_NAMES }
+                fn nominal_standard_parameters(&self) -> &'static [f64] { &#ty::STANDARD_PARAMETERS }
                 fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; #bl]> {
                     let pi: &[f64; #pl] = pi.try_into().ok()?;
                     Some(#ty::base_parameters(pi))
