@@ -23,7 +23,7 @@
 //!
 //! The thresholds come from a sweep of seeds 0…29 of this scenario (`cargo run --release -p symdyn-ident --example
 //! paper_section2 -- --sweep 30`; this test runs seed 1993): the largest parameter error in standard deviations
-//! `max |p̂ᵢ − pᵢ|/σᵢ` was 52–62 for LS and at most 3.6 for GLS and 2.0 for the reference IV; the largest relative
+//! `max |p̂ᵢ − pᵢ|/σᵢ` was 52–62 for LS and at most 3.6 for GLS and 3.3 for the reference IV; the largest relative
 //! frequency-response error over 20…1500 rad/s was 8.8–11.2 % for LS and at most 1.4 % (GLS) and 2.2 % (IV). So LS
 //! must be off by more than 10 σ and 6 %, GLS and IV within 5 σ and 4 %. The band starts at 20 rad/s because below
 //! it the response depends on the exact place of the slow pole near `z = 1`, which closed-loop data do not fix (and
@@ -35,11 +35,11 @@
 //! `4 s/√16` of the printed eq. 10, `s` the spread of the runs — the identification error — plus 0.5 % of the value
 //! for the printed rounding and the 0.15 % by which the paper's `K` and `T1` differ from the exact conversion of
 //! eq. 9 (`tests/linear_tools.rs` checks eq. 9 → eq. 10 itself); `K` and `T1` must moreover be within 5 % in every
-//! run. The spread is measured rather than propagated from the estimates' covariances because the library's IV
-//! covariance is not calibrated under coloured noise (the example's `--sweep` compares both: GLS's covariance matches
-//! the spread of its estimates, IV's overstates most parameters' spread 2–4 times and understates that of `K` about
-//! 3 times — so for IV the `5 σ` parameter check above is lenient, and the frequency-response check is the one that
-//! bites).
+//! run. The spread is measured rather than propagated from the estimates' covariances, so that this check does not
+//! depend on them (the example's `--sweep` compares both: the spread of the estimates about the truth over the mean
+//! reported σ is 0.9–1.25 for every parameter of GLS and of the reference IV with its sandwich covariance, 0.75–1.2
+//! for `K` and `D`; the white-noise IV formula `σ̂² (ZᵀH)⁻¹ZᵀZ(HᵀZ)⁻¹` would overstate most parameters' spread 2–4
+//! times and understate that of `K` about 3 times).
 
 use std::sync::OnceLock;
 

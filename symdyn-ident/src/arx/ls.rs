@@ -158,6 +158,16 @@ const BLOCK_ROWS: usize = 256;
 /// Householder reflections that exploit `R`'s triangular shape, so the tall matrix is never stored and the work stays
 /// in cache. `Q` is not kept; a right-hand side is handled as one more column (its part of `R` is `Qᵀy`).
 pub(crate) fn triangular_factor(columns: &[Lagged], start: usize, end: usize) -> DMatrix<f64> {
+    leading_rows_of_factor(columns, start, end, columns.len())
+}
+
+/// The leading `pivots` rows of the triangular factor of [`triangular_factor`] (the other rows are zero): only the
+/// reflections of the first `pivots` columns are computed and applied. With `[Z W]` and `Z` of `pivots` columns this
+/// is `[R_Z, Q_Zᵀ W]`, at a fraction of the cost of the full factor when `W` is wide.
+///
+/// The rows below `pivots` would only be combined among themselves by the later reflections, so dropping what is
+/// left of them in each block changes nothing above.
+pub(crate) fn leading_rows_of_factor(columns: &[Lagged], start: usize, end: usize, pivots: usize) -> DMatrix<f64> {
     let k = columns.len();
     let mut r = DMatrix::<f64>::zeros(k, k);
     let mut block = vec![0.0; BLOCK_ROWS * k];
@@ -168,16 +178,17 @@ pub(crate) fn triangular_factor(columns: &[Lagged], start: usize, end: usize) ->
         for (c, column) in columns.iter().enumerate() {
             column.fill(t0, t1, &mut block[c * rows..(c + 1) * rows]);
         }
-        reduce_block(&mut r, &mut block[..rows * k], rows);
+        reduce_block(&mut r, &mut block[..rows * k], rows, pivots);
         t0 = t1;
     }
     r
 }
 
-/// Annihilates the column-major `rows × k` `block` stacked under the upper-triangular `r`, updating `r`.
-fn reduce_block(r: &mut DMatrix<f64>, block: &mut [f64], rows: usize) {
+/// Annihilates the first `pivots` columns of the column-major `rows × k` `block` stacked under the upper-triangular
+/// `r`, updating `r` (all of it when `pivots = k`).
+pub(crate) fn reduce_block(r: &mut DMatrix<f64>, block: &mut [f64], rows: usize, pivots: usize) {
     let k = r.ncols();
-    for j in 0..k {
+    for j in 0..pivots.min(k) {
         let (head, tail) = block.split_at_mut((j + 1) * rows);
         let bj = &head[j * rows..];
         let sb = dot(bj, bj);
@@ -301,10 +312,32 @@ pub(crate) fn least_squares(columns: &[Lagged], target: Lagged, start: usize, en
         return Err(0);
     }
     let augmented: Vec<Lagged> = columns.iter().copied().chain([target]).collect();
-    let r_aug = triangular_factor(&augmented, start, end);
+    let factored = solve_factor(&triangular_factor(&augmented, start, end), rows)?;
+    let residuals = residuals(columns, &factored.p, target, start, end);
+    Ok(LsSolution { p: factored.p, inverse: factored.inverse, residuals })
+}
+
+/// A least-squares problem solved from its triangular factor alone.
+#[derive(Debug, Clone)]
+pub(crate) struct FactorSolution {
+    /// The parameters.
+    pub p: DVector<f64>,
+    /// `(HᵀH)⁻¹` (not yet multiplied by the noise variance).
+    pub inverse: DMatrix<f64>,
+    /// The residual sum of squares, `R_{p+1,p+1}²` of the factor of `[H Y]`.
+    pub rss: f64,
+}
+
+/// The solution of `Y ≈ H p` from the `(p + 1) × (p + 1)` triangular factor `r_aug` of `[H Y]` of a problem with
+/// `rows` data rows, with the rank test of the module documentation; `Err(j)` names the first dependent column.
+pub(crate) fn solve_factor(r_aug: &DMatrix<f64>, rows: usize) -> Result<FactorSolution, usize> {
+    let p = r_aug.ncols().saturating_sub(1);
+    if p == 0 || rows <= p {
+        return Err(0);
+    }
     let r = r_aug.view((0, 0), (p, p)).into_owned();
     let qty = r_aug.view((0, p), (p, 1)).into_owned();
-    let norms = column_norms(&r_aug, 0..p);
+    let norms = column_norms(r_aug, 0..p);
     if let Some(j) = dependent_column(&r, &norms, rows) {
         return Err(j);
     }
@@ -317,6 +350,5 @@ pub(crate) fn least_squares(columns: &[Lagged], target: Lagged, start: usize, en
             inverse[(i, j)] /= norms[i] * norms[j];
         }
     }
-    let residuals = residuals(columns, &solution, target, start, end);
-    Ok(LsSolution { p: solution, inverse, residuals })
+    Ok(FactorSolution { p: solution, inverse, rss: r_aug[(p, p)].powi(2) })
 }

@@ -6,6 +6,8 @@
 
 pub mod gls;
 pub mod iv;
+mod iv_covariance;
+mod lagged;
 pub mod ls;
 
 use nalgebra::DMatrix;
@@ -41,22 +43,38 @@ impl ArxModel {
     }
 
     /// The simulated output for input `x`, from zero initial conditions: `ŷ(t) = −Σ aᵢ ŷ(t−i) + Σ bᵢ x(t−d−i)`.
+    ///
+    /// The input part `Σ bᵢ x(t−d−i)` is formed first for all `t` (it vectorizes), then the recursion adds
+    /// `−Σ aᵢ ŷ(t−i)` with `−a₁ ŷ(t−1)` last, so that each sample waits for the previous one by one multiply-add only.
     pub fn simulate(&self, x: &[f64]) -> Vec<f64> {
-        let mut y = vec![0.0; x.len()];
-        for t in 0..x.len() {
-            let mut v = 0.0;
-            for (i, a) in self.a.iter().enumerate() {
-                if t > i {
-                    v -= a * y[t - i - 1];
+        let n = x.len();
+        let mut y = vec![0.0; n];
+        for (i, b) in self.b.iter().enumerate() {
+            let lag = self.delay + i + 1;
+            if lag < n {
+                y[lag..].iter_mut().zip(&x[..n - lag]).for_each(|(y, x)| *y += b * x);
+            }
+        }
+        let Some((&a1, rest)) = self.a.split_first() else { return y };
+        let m = self.a.len();
+        // ŷ(t−1) is kept in a register: the store and reload would lengthen the recursion's critical path.
+        let mut previous = y.first().copied().unwrap_or(0.0);
+        for t in 1..n {
+            let mut v = y[t];
+            if t >= m {
+                // y(t−m) … y(t−2) against a_m … a_2.
+                for (a, past) in rest.iter().rev().zip(&y[t - m..t - 1]) {
+                    v -= a * past;
+                }
+            } else {
+                for (i, a) in rest.iter().enumerate().rev() {
+                    if t > i + 1 {
+                        v -= a * y[t - i - 2];
+                    }
                 }
             }
-            for (i, b) in self.b.iter().enumerate() {
-                let lag = self.delay + i + 1;
-                if t >= lag {
-                    v += b * x[t - lag];
-                }
-            }
-            y[t] = v;
+            previous = v - a1 * previous;
+            y[t] = previous;
         }
         y
     }
@@ -109,7 +127,9 @@ impl Series {
 pub struct Estimate {
     /// The model.
     pub model: ArxModel,
-    /// Covariance of the parameter vector `(a, b)` (noise variance times `(HᵀH)⁻¹` for LS, the IV/GLS analogues).
+    /// Covariance of the parameter vector `(a, b)`: noise variance times `(HᵀH)⁻¹` for LS, the same for the filtered
+    /// regression for GLS, and for IV the sandwich `(ZᵀH)⁻¹ S (HᵀZ)⁻¹` with `S` estimated for a coloured equation
+    /// error (see [`iv`]).
     pub covariance: DMatrix<f64>,
     /// Loss per sample: the mean squared equation error.
     pub loss: f64,
