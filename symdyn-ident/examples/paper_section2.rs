@@ -11,108 +11,29 @@
 //! `--sweep N` runs seeds `0 … N−1` and prints one line per seed and the range of each figure — the figures behind the
 //! test's thresholds.
 //!
-//! The scenario is the one of `tests/paper_section2.rs` (see its documentation): eq. 9, the PD controller
-//! `x(t) = 3 (r(t) − y(t)) − 10 (y(t) − y(t−1))`, a work cycle of holds, steps and ramps, and the paper's GLS noise
-//! model `A y = B x + e/F` with `F = 1 − 0.9 z⁻¹`, `σ_e = 0.004`.
+//! The scenario — eq. 9, the PD controller `x(t) = 3 (r(t) − y(t)) − 10 (y(t) − y(t−1))`, a work cycle of holds,
+//! steps and ramps, and the paper's GLS noise model `A y = B x + e/F` with `F = 1 − 0.9 z⁻¹`, `σ_e = 0.004` — is the
+//! one of `tests/paper_section2.rs`, set out in `tests/support/section2.rs` (shared with the tests, see its
+//! documentation).
+
+#[path = "../tests/support/section2.rs"]
+mod section2;
 
 use std::process::ExitCode;
 
 use nalgebra::Complex;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use section2::{
+    EQ10, INTEGRATOR_RATE, KD, KP, N, NOISE_POLE, SIGMA_E, closed_loop, closed_loop_poles, eq9, work_cycle,
+};
 use symdyn_ident::arx::gls::{self, GlsOptions};
 use symdyn_ident::arx::iv::{self, Instruments, IvOptions};
 use symdyn_ident::arx::{ArxModel, Estimate, IdentError, Series, ls};
 use symdyn_ident::linear::{self, d2c};
 
-const TS: f64 = 1e-3;
-const N: usize = 4000;
+/// The default of `--seed`: the seed of `tests/paper_section2.rs`.
 const DEFAULT_SEED: u64 = 1993;
-const EQ9_A: [f64; 4] = [-0.828761, -0.281923, -0.481865, 0.592652];
-const EQ9_B: [f64; 4] = [-0.007195, 0.005618, 0.004719, 0.008259];
-const KP: f64 = 3.0;
-const KD: f64 = 10.0;
-const SIGMA_E: f64 = 0.004;
-const NOISE_POLE: f64 = 0.9;
-/// A real continuous pole slower than this (rad/s) is taken as eq. 10's integrator.
-const INTEGRATOR_RATE: f64 = 10.0;
-
-/// Eq. 10 as printed (`T2 = 1/|pole pair|`; the OCR's "0.000052803" lost a 4).
-const EQ10: [(&str, f64); 9] = [
-    ("K", 24.3666),
-    ("T1 (s)", 0.00528626),
-    ("D", 0.0756408),
-    ("T2 (s)", 0.000452803),
-    ("NMP zero (rad/s)", 469.0),
-    ("pole pair Re", -167.0),
-    ("pole pair Im", 2202.0),
-    ("zero pair Re", -184.0),
-    ("zero pair Im", 2043.0),
-];
-
-fn eq9() -> ArxModel {
-    ArxModel { a: EQ9_A.to_vec(), b: EQ9_B.to_vec(), delay: 0, ts: TS }
-}
-
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
-/// The work cycle: holds of 150–350 ms alternating with steps and ramps (150–400 ms) between random positions in
-/// ±20, at least 5 apart.
-fn work_cycle(rng: &mut ChaCha8Rng, n: usize) -> Vec<f64> {
-    let mut r = Vec::with_capacity(n + 800);
-    let mut level = 0.0f64;
-    let mut step = true;
-    while r.len() < n {
-        let hold = rng.random_range(150..350);
-        r.extend(std::iter::repeat_n(level, hold));
-        let mut target = level;
-        while (target - level).abs() < 5.0 {
-            target = 20.0 * (2.0 * rng.random::<f64>() - 1.0);
-        }
-        if !step {
-            let len = rng.random_range(150..400);
-            r.extend((1..len).map(|k| level + (target - level) * k as f64 / len as f64));
-        }
-        level = target;
-        step = !step;
-    }
-    r.truncate(n);
-    r
-}
-
-/// Eq. 9 under the PD controller: `A y = B x + e/F`, `x(t) = K_P (r − y)(t) − K_D (y(t) − y(t−1))`.
-fn closed_loop(r: &[f64], rng: &mut ChaCha8Rng) -> Series {
-    let n = r.len();
-    let (mut x, mut y) = (vec![0.0; n], vec![0.0; n]);
-    let mut v = 0.0;
-    for t in 0..n {
-        v = NOISE_POLE * v + SIGMA_E * gaussian(rng);
-        let mut yt = v;
-        for i in 0..4 {
-            if t > i {
-                yt += -EQ9_A[i] * y[t - i - 1] + EQ9_B[i] * x[t - i - 1];
-            }
-        }
-        y[t] = yt;
-        let previous = if t > 0 { y[t - 1] } else { 0.0 };
-        x[t] = KP * (r[t] - yt) - KD * (yt - previous);
-    }
-    Series { input: x, output: y, reference: Some(r.to_vec()), ts: TS }
-}
-
-/// The closed-loop poles: roots of `A + B (K_P + K_D − K_D z⁻¹)` (times `z⁵`).
-fn closed_loop_poles() -> Vec<Complex<f64>> {
-    let mut c = vec![1.0, EQ9_A[0], EQ9_A[1], EQ9_A[2], EQ9_A[3], 0.0];
-    for (i, b) in EQ9_B.iter().enumerate() {
-        c[i + 1] += (KP + KD) * b;
-        c[i + 2] -= KD * b;
-    }
-    linear::roots(&c)
-}
 
 /// `G(e^{jωts})` of an ARX model.
 fn frequency_response(m: &ArxModel, omega: f64) -> Complex<f64> {

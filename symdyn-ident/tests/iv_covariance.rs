@@ -11,9 +11,13 @@
 //! loop (it overstates most parameters' spread 2–4 times), where the sandwich gives 0.95–1.02 and 0.93–1.06. The
 //! open-loop test recomputes the white-noise formula and checks that it fails.
 
+#[path = "support/section2.rs"]
+mod section2;
+
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use section2::{N, closed_loop, gaussian, work_cycle};
 use symdyn_ident::arx::iv::{self, Instruments, IvOptions};
 use symdyn_ident::arx::{Estimate, Series, ls};
 
@@ -26,13 +30,6 @@ const PLANT_A: [f64; 2] = [-1.5, 0.7];
 const PLANT_B: [f64; 2] = [1.0, 0.5];
 /// The pole of the equation noise `v = e/(1 − 0.9 z⁻¹)`.
 const NOISE_POLE: f64 = 0.9;
-
-/// A standard normal sample (Box–Muller).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
 
 /// `n` samples of random steps: levels uniform in `[−1, 1]`, each held for a random number of samples in `hold`.
 fn random_steps(rng: &mut ChaCha8Rng, n: usize, hold: (usize, usize)) -> Vec<f64> {
@@ -63,46 +60,12 @@ fn open_loop(rng: &mut ChaCha8Rng) -> Series {
     Series { input: x, output: y, reference: None, ts: 1e-3 }
 }
 
-/// The paper's work cycle (as in `tests/paper_section2.rs`): holds of 150–350 samples alternating with steps and
-/// ramps of 150–400 samples between random positions in ±20.
-fn work_cycle(rng: &mut ChaCha8Rng, n: usize) -> Vec<f64> {
-    let mut r = Vec::with_capacity(n + 800);
-    let (mut level, mut step) = (0.0f64, true);
-    while r.len() < n {
-        let hold = rng.random_range(150..350);
-        r.extend(std::iter::repeat_n(level, hold));
-        let mut target = level;
-        while (target - level).abs() < 5.0 {
-            target = 20.0 * (2.0 * rng.random::<f64>() - 1.0);
-        }
-        if !step {
-            let len = rng.random_range(150..400);
-            r.extend((1..len).map(|k| level + (target - level) * k as f64 / len as f64));
-        }
-        level = target;
-        step = !step;
-    }
-    r.truncate(n);
-    r
-}
-
-/// The paper's eq. 9 joint (SCARA axis 2 at 1 ms).
-const EQ9_A: [f64; 4] = [-0.828761, -0.281923, -0.481865, 0.592652];
-const EQ9_B: [f64; 4] = [-0.007195, 0.005618, 0.004719, 0.008259];
-
-/// 4000 samples of the eq. 9 joint under the PD controller `x(t) = 3 (r − y)(t) − 10 (y(t) − y(t−1))` following the
-/// work cycle, with equation noise `e/(1 − 0.9 z⁻¹)`, `σ_e = 0.004`: the scenario of `tests/paper_section2.rs`.
+/// 4000 samples of the paper's eq. 9 joint (SCARA axis 2 at 1 ms) under the PD controller
+/// `x(t) = 3 (r − y)(t) − 10 (y(t) − y(t−1))` following the work cycle, with equation noise `e/(1 − 0.9 z⁻¹)`,
+/// `σ_e = 0.004`: the scenario of `tests/paper_section2.rs`, set out in `tests/support/section2.rs`.
 fn papers_joint(rng: &mut ChaCha8Rng) -> Series {
-    let n = 4000;
-    let r = work_cycle(rng, n);
-    let (mut x, mut y, mut v) = (vec![0.0; n], vec![0.0; n], 0.0);
-    for t in 0..n {
-        v = NOISE_POLE * v + 0.004 * gaussian(rng);
-        y[t] = (0..4).filter(|i| t > *i).fold(v, |s, i| s - EQ9_A[i] * y[t - i - 1] + EQ9_B[i] * x[t - i - 1]);
-        let previous = if t > 0 { y[t - 1] } else { 0.0 };
-        x[t] = 3.0 * (r[t] - y[t]) - 10.0 * (y[t] - previous);
-    }
-    Series { input: x, output: y, reference: Some(r), ts: 1e-3 }
+    let r = work_cycle(rng, N);
+    closed_loop(&r, rng)
 }
 
 /// The white-noise IV covariance `σ̂² (ZᵀH)⁻¹ ZᵀZ (HᵀZ)⁻¹` of an estimate with input instruments, for the
