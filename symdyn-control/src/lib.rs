@@ -4,7 +4,51 @@
 //! The types in this file are the interface between the controllers, the simulator (`symdyn-sim`) and the
 //! trajectories: a [`Trajectory`] gives a [`Reference`] at any time, a [`Controller`] turns a [`Measurement`] and a
 //! reference into torques.
+//!
+//! The controllers:
+//! - [`SlotineLi`]: the paper's self-tuning adaptive control (eqs. 13–16) with `Γ` per parameter, a discrete update at
+//!   the sampling instants and its continuous-time form, the Lyapunov function, optional bounds and composite
+//!   adaptation, and a [`Strategy`] (groups, phase masks, freezing, resuming, gain changes) read from TOML or derived
+//!   from the parameter graph ([`strategy::influences_from_model`], [`Strategy::default_for`]);
+//! - [`ComputedTorque`] with fixed estimates, [`PdGravity`], and the decentralized [`Pid`] (PIDF).
+//!
+//! ```
+//! use generated::Scara;
+//! use symdyn_control::{Controller, Measurement, Phase, Reference, RobotModel, SlotineLi, SlotineLiGains};
+//!
+//! // With exact estimates and the arm on the reference, the torque is the model's inverse dynamics.
+//! let beta = Scara.nominal_base_parameters();
+//! let gains = SlotineLiGains { lambda: [10.0; 4], kp: [100.0; 4], kd: [20.0; 4], gamma_inverse: [0.1; 15] };
+//! let mut controller = SlotineLi::new(Scara, gains, beta).expect("valid gains");
+//! let reference = Reference { q: [0.1, 0.2, 0.05, 0.3], qd: [0.5, -0.2, 0.1, 0.4], qdd: [1.0, 2.0, -0.5, 0.3],
+//!     phase: Phase::Acceleration };
+//! let measured = Measurement { q: reference.q, qd: reference.qd };
+//! let tau = controller.step(0.0, 0.005, &measured, &reference);
+//! let want = Scara.inverse_dynamics(&reference.q, &reference.qd, &reference.qdd, &beta);
+//! assert!(tau.iter().zip(&want).all(|(a, b)| (a - b).abs() <= 1e-9 * (1.0 + b.abs())));
+//! // s = 0 on the reference: the estimates do not move.
+//! assert_eq!(controller.estimates(), Some(&beta[..]));
+//! ```
 
+// Numeric kernels index several arrays in lockstep; iterator chains would hide the mathematics.
+#![allow(clippy::needless_range_loop)]
+
+pub mod computed_torque;
+pub mod error;
+pub mod pd_gravity;
+pub mod pid;
+pub mod slotine_li;
+pub mod strategy;
+
+pub use computed_torque::ComputedTorque;
+pub use error::ControlError;
+pub use pd_gravity::PdGravity;
+pub use pid::{Pid, PidGains};
+pub use slotine_li::{
+    AdaptiveState, CompositeAdaptation, ContinuousTime, SlotineLi, SlotineLiGains, balanced_gamma_inverse, lyapunov,
+    nonnegative_physical_bounds,
+};
+pub use strategy::{PhaseMask, Strategy, StrategyError};
 pub use symdyn_model::RobotModel;
 
 /// The motion phase of a path section; adaptation can be switched per phase (the paper's tuning strategy).

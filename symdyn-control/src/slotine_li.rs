@@ -1,0 +1,532 @@
+//! The Slotine–Li self-tuning adaptive controller (the paper's eqs. 13–16), with its tuning strategy, optional
+//! parameter bounds and an optional composite adaptation (tracking plus torque-prediction error).
+//!
+//! With the tracking error `e = q_d − q` and its integral `z = ∫ e dt`:
+//!
+//! ```text
+//! q̇_r = q̇_d + Λ e,   q̈_r = q̈_d + Λ (q̇_d − q̇),   q_r = q_d + Λ z,   s = q̇_r − q̇
+//! τ = Y(q, q̇, q̇_r, q̈_r) α̂ + K_P (q_r − q) + K_D s        (Y α̂ = Ĥ q̈_r + Ĉ q̇_r + D̂ + friction(q̇_r))
+//! dα̂/dt = Γ⁻¹ Yᵀ s                                          (Γ diagonal, one entry per base parameter)
+//! V = ½ sᵀ H s + ½ (q_r − q)ᵀ K_P (q_r − q) + ½ (α̂ − α)ᵀ Γ (α̂ − α),   V̇ = −sᵀ (K_D + F_v) s ≤ 0
+//! ```
+//!
+//! (with viscous friction `F_v` in the plant the decrease is faster than `−sᵀK_D s`; Coulomb friction, monotone in
+//! the velocity, only adds to it.) The gains hold `Γ⁻¹` — the adaptation rates — in
+//! [`SlotineLiGains::gamma_inverse`], never `Γ` itself; [`lyapunov`] weighs the parameter error by `Γ = 1/γ⁻¹`.
+//!
+//! At the sampling instants ([`Controller::step`]) the update is explicit: the torque uses the current `α̂`, then
+//! `α̂ += dt · Γ⁻¹ Yᵀ s` for the parameters whose strategy mask contains the reference's phase, and `z += dt · e`.
+//! [`SlotineLi::continuous_time`] gives the same law as derivatives, for integrating plant and controller together.
+//!
+//! # Composite adaptation (beyond the paper)
+//!
+//! The tracking-error update loses excitation as the error shrinks. The composite option adds the torque prediction
+//! error: `τ = W(q, q̇, q̈) α` with `W(q, q̇, q̈) = Y(q, q̇, q̇, q̈)`. The measured acceleration is not available, so all
+//! signals go through the same first-order low-pass `F(s) = 1/(1 + T s)`: the positions `q_f`, the velocities `q̇_f`,
+//! the applied torques `τ_f` (the controller's own previous output, held over the sampling period — exact for the
+//! zero-order hold), and the acceleration `q̈_f = s F(s) q̇`, the filtered derivative of the measured velocity (the
+//! increment of `q̇_f` over the period divided by `dt`). Then `W_f = W(q_f, q̇_f, q̈_f)` approximates the filtered
+//! regressor to first order in `T` — the filter of a nonlinear function is taken as the function of the filtered
+//! arguments, an error of order `T²` times the curvature of the motion, avoiding a filtered copy of the whole
+//! regressor — and the update gains
+//!
+//! ```text
+//! Δα̂ = dt · Γ⁻¹ · κ W_fᵀ (τ_f − W_f α̂) / (1 + dt κ Σ_i γ⁻¹_i |W_f,i|²)
+//! ```
+//!
+//! The normalisation keeps the discrete gradient step from overshooting whatever `κ` is (the step's gain on the
+//! prediction error is below 1). The prediction term starts after the filters have settled
+//! ([`CompositeAdaptation::start_after`]) and is masked by the strategy like the tracking term. It is a
+//! discrete-time feature: [`SlotineLi::continuous_time`] gives the paper's law only.
+//!
+//! # Bounds
+//!
+//! [`SlotineLi::with_bounds`] keeps each estimate in an interval after every update (masses non-negative, for
+//! example: [`nonnegative_physical_bounds`]). With a diagonal `Γ` the clamping is the `Γ`-weighted projection on a
+//! box, which never increases the parameter error when the true values lie inside it.
+
+use crate::error::{ControlError, check_estimates, check_joint_gains};
+use crate::strategy::{PhaseMask, Strategy, StrategyState};
+use crate::{Controller, Measurement, Phase, Reference, RobotModel};
+
+/// The gains of the Slotine–Li controller, all diagonal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotineLiGains<const N: usize, const B: usize> {
+    /// `Λ` per joint (1/s): the sliding surface `s = ė + Λ e`.
+    pub lambda: [f64; N],
+    /// `K_P` per joint (N·m/rad or N/m): on `q_r − q = e + Λ ∫ e`; 0 allowed (no integral action).
+    pub kp: [f64; N],
+    /// `K_D` per joint (N·m·s/rad or N·s/m): on `s`.
+    pub kd: [f64; N],
+    /// The adaptation rates `Γ⁻¹` per base parameter — the inverse of the Lyapunov weight `Γ`:
+    /// `dα̂_i/dt = gamma_inverse[i] · (Yᵀ s)_i`.
+    pub gamma_inverse: [f64; B],
+}
+
+/// The state of the controller that evolves in time: the integral of the tracking error and the estimates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveState<const N: usize, const B: usize> {
+    /// `z = ∫ (q_d − q) dt`, so that `q_r = q_d + Λ z`.
+    pub integral: [f64; N],
+    /// The estimates `α̂`.
+    pub estimates: [f64; B],
+}
+
+/// The continuous-time law at one state: the torque and the derivatives of the controller state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousTime<const N: usize, const B: usize> {
+    /// The torque `τ`.
+    pub tau: [f64; N],
+    /// `dz/dt = q_d − q`.
+    pub integral_rate: [f64; N],
+    /// `dα̂/dt = Γ⁻¹ Yᵀ s`, masked by the strategy for the reference's phase.
+    pub estimates_rate: [f64; B],
+}
+
+/// The settings of the composite adaptation (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompositeAdaptation {
+    /// Time constant `T` (s) of the common low-pass filter.
+    pub filter_time_constant: f64,
+    /// Weight `κ` of the prediction error relative to the tracking error (1/(N·m·s) in the SI units of `Yᵀ s`).
+    pub weight: f64,
+    /// Time (s) after the first step before the prediction term is used (let the filters settle; 5 T is ample).
+    pub start_after: f64,
+}
+
+impl CompositeAdaptation {
+    /// The composite adaptation with filter time constant `t` (s) and weight `weight`, starting after `5 t`.
+    pub fn new(filter_time_constant: f64, weight: f64) -> CompositeAdaptation {
+        CompositeAdaptation { filter_time_constant, weight, start_after: 5.0 * filter_time_constant }
+    }
+}
+
+/// The filter state of the composite adaptation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CompositeState<const N: usize> {
+    settings: CompositeAdaptation,
+    started: bool,
+    elapsed: f64,
+    q_f: [f64; N],
+    qd_f: [f64; N],
+    tau_f: [f64; N],
+    last_tau: [f64; N],
+}
+
+/// The Slotine–Li adaptive controller on a model `M` with `N` joints and `B` base parameters.
+#[derive(Debug, Clone)]
+pub struct SlotineLi<M: RobotModel<N, B>, const N: usize, const B: usize> {
+    model: M,
+    gains: SlotineLiGains<N, B>,
+    initial: [f64; B],
+    state: AdaptiveState<N, B>,
+    lower: [f64; B],
+    upper: [f64; B],
+    bounded: bool,
+    composite: Option<CompositeState<N>>,
+    strategy: Strategy,
+    strategy_state: StrategyState<B>,
+}
+
+/// Bounds that keep the physically non-negative base parameters non-negative: masses (`M…`, `MR…` followed by a
+/// digit), armatures (`IA…`), viscous and Coulomb frictions (`FV…`, `FC…`); every other parameter unbounded.
+pub fn nonnegative_physical_bounds<const B: usize>(names: &[&str; B]) -> ([f64; B], [f64; B]) {
+    let nonnegative = |name: &str| {
+        let rest = name.strip_prefix("MR").or_else(|| name.strip_prefix('M'));
+        let is_mass = rest.is_some_and(|r| r.chars().next().is_some_and(|c| c.is_ascii_digit()));
+        is_mass
+            || ["IA", "FV", "FC"]
+                .iter()
+                .any(|p| name.strip_prefix(p).is_some_and(|r| r.starts_with(|c: char| c.is_ascii_digit())))
+    };
+    (std::array::from_fn(|i| if nonnegative(names[i]) { 0.0 } else { f64::NEG_INFINITY }), [f64::INFINITY; B])
+}
+
+/// Adaptation rates `Γ⁻¹` that give every base parameter about the same convergence rate `rate` (1/s), from the
+/// regressor's size in the parameter graph: `γ⁻¹_i = rate / Σ_j (rms_ji² / K_D,j)`.
+///
+/// Why: a parameter error `α̃` shows as a torque error `Y α̃`, which the loop turns into `s ≈ K_D⁻¹ Y α̃`, so that
+/// `dα̃_i/dt ≈ −γ⁻¹_i Σ_j Y_ji² / K_D,j · α̃_i` on the diagonal: equal rates need `γ⁻¹_i` inversely proportional to
+/// `Σ_j Y_ji² / K_D,j`. Parameters of joint 3 of the SCARA (armature and friction in the thousands) and a small
+/// inertia of the last link then converge together instead of over time scales apart. A parameter that acts on no
+/// joint gets `rate` (it never moves anyway). The graph must be the model's (`B` entries), and `K_D` positive.
+pub fn balanced_gamma_inverse<const N: usize, const B: usize>(
+    influences: &crate::strategy::Influences,
+    kd: &[f64; N],
+    rate: f64,
+) -> Result<[f64; B], ControlError> {
+    if influences.parameters.len() != B || influences.joint_names.len() != N {
+        return Err(ControlError::GraphSize {
+            parameters: influences.parameters.len(),
+            joints: influences.joint_names.len(),
+            model_parameters: B,
+            model_joints: N,
+        });
+    }
+    for (j, k) in kd.iter().enumerate() {
+        if !(k.is_finite() && *k > 0.0) {
+            return Err(ControlError::BadJointGain {
+                gain: "kd",
+                joint: influences.joint_names[j].clone(),
+                value: *k,
+                requirement: "positive and finite",
+            });
+        }
+    }
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(ControlError::BadAdaptationGain { parameter: "(all: rate)".to_string(), value: rate });
+    }
+    Ok(std::array::from_fn(|i| {
+        let weight: f64 = influences.parameters[i].rms.iter().zip(kd).map(|(r, k)| r * r / k).sum();
+        if weight > 0.0 { rate / weight } else { rate }
+    }))
+}
+
+impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
+    /// A controller starting from `initial_estimates`, tuning every parameter in every phase (no strategy), no
+    /// bounds, no composite term. `Λ` and `Γ⁻¹` must be positive, `K_P` and `K_D` non-negative, all finite.
+    ///
+    /// `K_P = 0` drops the integral term `K_P Λ ∫e`, and is the better choice for identification: the integral takes
+    /// up constant torque errors (gravity, friction at constant velocity) that the adaptation should explain — a
+    /// constant error `ΔD` is shared between the integral and the estimate in the ratio `K_P : |Y|² γ⁻¹`.
+    pub fn new(model: M, gains: SlotineLiGains<N, B>, initial_estimates: [f64; B]) -> Result<Self, ControlError> {
+        let joint_names = model.joint_names();
+        let names = model.base_parameter_names();
+        check_joint_gains("lambda", &gains.lambda, &joint_names, true)?;
+        check_joint_gains("kp", &gains.kp, &joint_names, false)?;
+        check_joint_gains("kd", &gains.kd, &joint_names, false)?;
+        if let Some((value, name)) = gains.gamma_inverse.iter().zip(&names).find(|(g, _)| !(g.is_finite() && **g > 0.0))
+        {
+            return Err(ControlError::BadAdaptationGain { parameter: name.to_string(), value: *value });
+        }
+        check_estimates(&initial_estimates, &names)?;
+        let strategy = Strategy::tune_all(&names, &joint_names);
+        let strategy_state = StrategyState::new(&strategy);
+        Ok(SlotineLi {
+            model,
+            gains,
+            initial: initial_estimates,
+            state: AdaptiveState { integral: [0.0; N], estimates: initial_estimates },
+            lower: [f64::NEG_INFINITY; B],
+            upper: [f64::INFINITY; B],
+            bounded: false,
+            composite: None,
+            strategy,
+            strategy_state,
+        })
+    }
+
+    /// Uses `strategy` (validated for this model's names) from the next step on, from its first stage.
+    pub fn with_strategy(mut self, strategy: Strategy) -> Result<Self, ControlError> {
+        compare_names("parameter", strategy.parameter_names(), &self.model.base_parameter_names())?;
+        compare_names("joint", strategy.joint_names(), &self.model.joint_names())?;
+        self.strategy_state = StrategyState::new(&strategy);
+        self.strategy = strategy;
+        Ok(self)
+    }
+
+    /// Keeps every estimate in `[lower[i], upper[i]]` after each update (infinite bounds: no limit).
+    pub fn with_bounds(mut self, lower: [f64; B], upper: [f64; B]) -> Result<Self, ControlError> {
+        let names = self.model.base_parameter_names();
+        for i in 0..B {
+            if lower[i].is_nan() || upper[i].is_nan() || lower[i] > upper[i] {
+                return Err(ControlError::BadBounds {
+                    parameter: names[i].to_string(),
+                    lower: lower[i],
+                    upper: upper[i],
+                });
+            }
+            let value = self.state.estimates[i];
+            if value < lower[i] || value > upper[i] {
+                return Err(ControlError::EstimateOutsideBounds {
+                    parameter: names[i].to_string(),
+                    value,
+                    lower: lower[i],
+                    upper: upper[i],
+                });
+            }
+        }
+        self.lower = lower;
+        self.upper = upper;
+        self.bounded = lower.iter().chain(&upper).any(|b| b.is_finite());
+        Ok(self)
+    }
+
+    /// Adds the composite adaptation (see the module docs).
+    pub fn with_composite(mut self, settings: CompositeAdaptation) -> Result<Self, ControlError> {
+        let checks = [
+            (
+                "filter_time_constant",
+                settings.filter_time_constant,
+                settings.filter_time_constant > 0.0,
+                "positive and finite",
+            ),
+            ("weight", settings.weight, settings.weight >= 0.0, "non-negative and finite"),
+            ("start_after", settings.start_after, settings.start_after >= 0.0, "non-negative and finite"),
+        ];
+        for (setting, value, ok, requirement) in checks {
+            if !(ok && value.is_finite()) {
+                return Err(ControlError::BadCompositeSetting { setting, value, requirement });
+            }
+        }
+        self.composite = Some(CompositeState {
+            settings,
+            started: false,
+            elapsed: 0.0,
+            q_f: [0.0; N],
+            qd_f: [0.0; N],
+            tau_f: [0.0; N],
+            last_tau: [0.0; N],
+        });
+        Ok(self)
+    }
+
+    /// The model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    /// The gains in force (the strategy may have changed them).
+    pub fn gains(&self) -> &SlotineLiGains<N, B> {
+        &self.gains
+    }
+    /// The current estimates `α̂`.
+    pub fn parameter_estimates(&self) -> &[f64; B] {
+        &self.state.estimates
+    }
+    /// The initial estimates.
+    pub fn initial_estimates(&self) -> &[f64; B] {
+        &self.initial
+    }
+    /// The controller state (integral of the tracking error and estimates).
+    pub fn state(&self) -> &AdaptiveState<N, B> {
+        &self.state
+    }
+    /// Replaces the controller state (for continuous-time integration, which evolves it outside [`Controller::step`]).
+    pub fn set_state(&mut self, state: AdaptiveState<N, B>) {
+        self.state = state;
+    }
+    /// The strategy.
+    pub fn strategy(&self) -> &Strategy {
+        &self.strategy
+    }
+    /// The strategy's run-time state (masks in force, stages applied, stores).
+    pub fn strategy_state(&self) -> &StrategyState<B> {
+        &self.strategy_state
+    }
+    /// The adaptation mask for `phase`: 1 where the estimate adapts, 0 where it is frozen.
+    pub fn adaptation_mask(&self, phase: Phase) -> [f64; B] {
+        let masks = self.strategy_state.masks();
+        std::array::from_fn(|i| if masks[i].contains(phase) { 1.0 } else { 0.0 })
+    }
+
+    /// Applies the strategy's stages due at time `t` (done by [`Controller::step`]; call it between integration
+    /// steps when using [`SlotineLi::continuous_time`]). Returns how many stages were applied.
+    pub fn advance_strategy(&mut self, t: f64) -> usize {
+        self.strategy_state.advance(&self.strategy, t, &mut self.state.estimates, &self.initial, &mut self.gains)
+    }
+
+    /// The continuous-time law at controller state `state`: torque, `dz/dt` and `dα̂/dt`, with the gains and the
+    /// strategy masks in force (the composite term and the bounds are not part of it).
+    pub fn continuous_time(
+        &self,
+        state: &AdaptiveState<N, B>,
+        measured: &Measurement<N>,
+        reference: &Reference<N>,
+    ) -> ContinuousTime<N, B> {
+        let signals = Signals::new(&self.gains, state, measured, reference);
+        let y = self.model.slotine_li_regressor(&measured.q, &measured.qd, &signals.qrd, &signals.qrdd);
+        let tau = self.torque(&y, &state.estimates, &signals);
+        let mask = self.adaptation_mask(reference.phase);
+        let mut estimates_rate = [0.0; B];
+        for (j, row) in y.iter().enumerate() {
+            for (rate, yji) in estimates_rate.iter_mut().zip(row) {
+                *rate += yji * signals.s[j];
+            }
+        }
+        for i in 0..B {
+            estimates_rate[i] *= self.gains.gamma_inverse[i] * mask[i];
+        }
+        ContinuousTime { tau, integral_rate: signals.e, estimates_rate }
+    }
+
+    /// The Lyapunov function `V` at controller state `state` for the true parameters `truth` (see [`lyapunov`]).
+    pub fn lyapunov(
+        &self,
+        state: &AdaptiveState<N, B>,
+        measured: &Measurement<N>,
+        reference: &Reference<N>,
+        truth: &[f64; B],
+    ) -> f64 {
+        lyapunov(&self.model, &self.gains, state, measured, reference, truth)
+    }
+
+    /// `τ = Y α̂ + K_P (q_r − q) + K_D s`.
+    #[inline]
+    fn torque(&self, y: &[[f64; B]; N], estimates: &[f64; B], signals: &Signals<N>) -> [f64; N] {
+        let mut tau: [f64; N] =
+            std::array::from_fn(|j| self.gains.kp[j] * signals.qr_error[j] + self.gains.kd[j] * signals.s[j]);
+        // Parameters outer, joints inner: N independent sums instead of one long chain of dependent additions.
+        for i in 0..B {
+            for j in 0..N {
+                tau[j] += y[j][i] * estimates[i];
+            }
+        }
+        tau
+    }
+
+    /// The composite prediction-error increment (per unit `dt`, before `Γ⁻¹` and the mask), added into `gradient`.
+    fn composite_gradient(&mut self, dt: f64, measured: &Measurement<N>, gradient: &mut [f64; B]) {
+        let Some(c) = self.composite.as_mut() else { return };
+        let t_f = c.settings.filter_time_constant;
+        if !c.started {
+            c.started = true;
+            c.elapsed = 0.0;
+            c.q_f = measured.q;
+            c.qd_f = measured.qd;
+            c.tau_f = c.last_tau;
+            return;
+        }
+        let a = 1.0 - (-dt / t_f).exp();
+        let mut qdd_f = [0.0; N];
+        for j in 0..N {
+            c.q_f[j] += a * (measured.q[j] - c.q_f[j]);
+            let increment = a * (measured.qd[j] - c.qd_f[j]);
+            c.qd_f[j] += increment;
+            qdd_f[j] = increment / dt;
+            c.tau_f[j] += a * (c.last_tau[j] - c.tau_f[j]);
+        }
+        c.elapsed += dt;
+        if c.elapsed < c.settings.start_after || c.settings.weight == 0.0 {
+            return;
+        }
+        let w = self.model.slotine_li_regressor(&c.q_f, &c.qd_f, &c.qd_f, &qdd_f);
+        let kappa = c.settings.weight;
+        let mut norm = 0.0;
+        for row in &w {
+            for (wji, g) in row.iter().zip(&self.gains.gamma_inverse) {
+                norm += g * wji * wji;
+            }
+        }
+        let scale = kappa / (1.0 + dt * kappa * norm);
+        for (j, row) in w.iter().enumerate() {
+            let predicted: f64 = row.iter().zip(&self.state.estimates).map(|(a, b)| a * b).sum();
+            let error = scale * (c.tau_f[j] - predicted);
+            for (g, wji) in gradient.iter_mut().zip(row) {
+                *g += wji * error;
+            }
+        }
+    }
+}
+
+/// The reference signals of the law at one state.
+struct Signals<const N: usize> {
+    /// `e = q_d − q`.
+    e: [f64; N],
+    /// `q̇_r`.
+    qrd: [f64; N],
+    /// `q̈_r`.
+    qrdd: [f64; N],
+    /// `q_r − q = e + Λ z`.
+    qr_error: [f64; N],
+    /// `s = q̇_r − q̇`.
+    s: [f64; N],
+}
+
+impl<const N: usize> Signals<N> {
+    #[inline]
+    fn new<const B: usize>(
+        gains: &SlotineLiGains<N, B>,
+        state: &AdaptiveState<N, B>,
+        measured: &Measurement<N>,
+        reference: &Reference<N>,
+    ) -> Signals<N> {
+        let e: [f64; N] = std::array::from_fn(|j| reference.q[j] - measured.q[j]);
+        let qrd: [f64; N] = std::array::from_fn(|j| reference.qd[j] + gains.lambda[j] * e[j]);
+        let qrdd = std::array::from_fn(|j| reference.qdd[j] + gains.lambda[j] * (reference.qd[j] - measured.qd[j]));
+        let qr_error = std::array::from_fn(|j| e[j] + gains.lambda[j] * state.integral[j]);
+        let s = std::array::from_fn(|j| qrd[j] - measured.qd[j]);
+        Signals { e, qrd, qrdd, qr_error, s }
+    }
+}
+
+/// The Lyapunov function of the law, `V = ½ sᵀ H(q) s + ½ (q_r − q)ᵀ K_P (q_r − q) + ½ (α̂ − α)ᵀ Γ (α̂ − α)`, with
+/// `H` from the true parameters `truth` and `Γ = diag(1 / gains.gamma_inverse)`.
+pub fn lyapunov<M: RobotModel<N, B>, const N: usize, const B: usize>(
+    model: &M,
+    gains: &SlotineLiGains<N, B>,
+    state: &AdaptiveState<N, B>,
+    measured: &Measurement<N>,
+    reference: &Reference<N>,
+    truth: &[f64; B],
+) -> f64 {
+    let signals = Signals::new(gains, state, measured, reference);
+    let h = model.mass_matrix(&measured.q, truth);
+    let mut v = 0.0;
+    for j in 0..N {
+        let hs: f64 = (0..N).map(|k| h[j][k] * signals.s[k]).sum();
+        v += 0.5 * signals.s[j] * hs + 0.5 * gains.kp[j] * signals.qr_error[j] * signals.qr_error[j];
+    }
+    for i in 0..B {
+        let error = state.estimates[i] - truth[i];
+        v += 0.5 * error * error / gains.gamma_inverse[i];
+    }
+    v
+}
+
+fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Result<(), ControlError> {
+    let n = strategy.len().max(model.len());
+    for index in 0..n {
+        let (a, b) = (strategy.get(index).map(String::as_str), model.get(index).copied());
+        if a != b {
+            return Err(ControlError::StrategyMismatch {
+                what,
+                index,
+                strategy: a.unwrap_or("").to_string(),
+                model: b.unwrap_or("").to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for SlotineLi<M, N, B> {
+    fn step(&mut self, t: f64, dt: f64, measured: &Measurement<N>, reference: &Reference<N>) -> [f64; N] {
+        self.advance_strategy(t);
+        let signals = Signals::new(&self.gains, &self.state, measured, reference);
+        let y = self.model.slotine_li_regressor(&measured.q, &measured.qd, &signals.qrd, &signals.qrdd);
+        let tau = self.torque(&y, &self.state.estimates, &signals);
+        if dt > 0.0 && dt.is_finite() {
+            let mut gradient = [0.0; B];
+            for (j, row) in y.iter().enumerate() {
+                let sj = signals.s[j];
+                for (g, yji) in gradient.iter_mut().zip(row) {
+                    *g += yji * sj;
+                }
+            }
+            self.composite_gradient(dt, measured, &mut gradient);
+            let masks = self.strategy_state.masks();
+            let phase = PhaseMask::of(reference.phase);
+            for i in 0..B {
+                if masks[i].union(phase) == masks[i] {
+                    self.state.estimates[i] += dt * self.gains.gamma_inverse[i] * gradient[i];
+                }
+            }
+            if self.bounded {
+                for i in 0..B {
+                    self.state.estimates[i] = self.state.estimates[i].clamp(self.lower[i], self.upper[i]);
+                }
+            }
+            for j in 0..N {
+                self.state.integral[j] += dt * signals.e[j];
+            }
+        }
+        if let Some(c) = self.composite.as_mut() {
+            c.last_tau = tau;
+        }
+        tau
+    }
+
+    fn estimates(&self) -> Option<&[f64]> {
+        Some(&self.state.estimates)
+    }
+}
