@@ -8,6 +8,9 @@
 
 pub mod arx;
 pub mod data;
+/// Dynamic parameters of a robot from measured motion and torques: IDIM least squares on the base regressor,
+/// excitation trajectories, validation, physical consistency and payload identification.
+pub mod idim;
 pub mod linear;
 pub mod pidf;
 pub mod structure;

@@ -6,8 +6,10 @@ mod eval;
 mod generate;
 mod graph;
 mod ident;
+mod identify;
 mod inspect;
 mod list;
+mod models;
 mod params;
 mod plot;
 
@@ -46,6 +48,9 @@ enum Command {
     Ident(ident::IdentArgs),
     /// The zero-order-hold continuous equivalent of a discrete model given by its coefficients in z⁻¹.
     D2c(d2c::D2cArgs),
+    /// Identify a robot's base parameters and friction from a measured run (IDIM, weighted least squares), or with
+    /// --payload a load on its last link; validation, physical consistency and a torque plot.
+    Identify(identify::IdentifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +67,7 @@ fn main() -> ExitCode {
         Command::Graph(args) => graph::run(args, &mut out),
         Command::Ident(args) => ident::run(args, &mut out),
         Command::D2c(args) => d2c::run(args, &mut out),
+        Command::Identify(args) => identify::run(args, &mut out),
     }
     .and_then(|()| out.flush().map_err(anyhow::Error::from));
     match result {

@@ -1,8 +1,8 @@
-//! `symdyn ident --plot`: measured against simulated model output over time, with the input below, as PNG or SVG
-//! (chosen by the file's extension), drawn with plotters.
+//! Plots of signals over time, as PNG or SVG (chosen by the file's extension), drawn with plotters.
 //!
-//! One column per data set (estimation, then validation); in each the upper panel holds the measured and the
-//! simulated output, the lower one the input. Long records are reduced to a min/max envelope per horizontal pixel
+//! [`draw`] is `symdyn ident --plot`: one column per data set (estimation, then validation); in each the upper panel
+//! holds the measured and the simulated output, the lower one the input. [`draw_charts`] is the general form: a grid
+//! of charts, each with any number of labelled lines (`symdyn converge --plot`). Long records are reduced to a min/max envelope per horizontal pixel
 //! pair, so an SVG of 25,000 samples stays small while peaks stay visible.
 
 use std::path::Path;
@@ -57,6 +57,113 @@ fn format_of(path: &Path) -> Result<Format> {
         Some("svg") => Ok(Format::Svg),
         _ => bail!("--plot {}: the file name must end in .png or .svg (that chooses the format)", path.display()),
     }
+}
+
+/// One line of a chart.
+#[derive(Debug, Clone)]
+pub struct Line<'a> {
+    /// Legend entry.
+    pub label: String,
+    /// Time of each value (s).
+    pub time: &'a [f64],
+    /// The values.
+    pub values: Vec<f64>,
+}
+
+/// One chart of a grid: lines over time.
+#[derive(Debug, Clone)]
+pub struct Chart<'a> {
+    /// Caption.
+    pub title: String,
+    /// Axis label of the values.
+    pub y_label: String,
+    /// The lines, drawn in a fixed sequence of colours.
+    pub lines: Vec<Line<'a>>,
+    /// The value axis; `None`: the range of the values. Values outside a given range are drawn clipped.
+    pub y_range: Option<std::ops::Range<f64>>,
+}
+
+/// Colours of the lines of a chart, in order.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+];
+
+/// Draws `charts` in a grid of `columns` columns under `title` into `path` (PNG or SVG by the extension).
+pub fn draw_charts(path: &Path, title: &str, charts: &[Chart<'_>], columns: usize) -> Result<()> {
+    let columns = columns.clamp(1, charts.len().max(1));
+    let rows = charts.len().div_ceil(columns).max(1);
+    let size = (640 * columns as u32, 60 + 340 * rows as u32);
+    let failed = |e: String| anyhow!("--plot {}: cannot draw: {e}", path.display());
+    match format_of(path)? {
+        Format::Png => {
+            let root = BitMapBackend::new(path, size).into_drawing_area();
+            draw_charts_on(&root, title, charts, (rows, columns)).map_err(failed)?;
+            root.present().map_err(|e| failed(e.to_string()))?;
+        }
+        Format::Svg => {
+            let root = SVGBackend::new(path, size).into_drawing_area();
+            draw_charts_on(&root, title, charts, (rows, columns)).map_err(failed)?;
+            root.present().map_err(|e| failed(e.to_string()))?;
+        }
+    }
+    Ok(())
+}
+
+/// [`draw_charts`] on any backend.
+fn draw_charts_on<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    charts: &[Chart<'_>],
+    grid: (usize, usize),
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let text = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(text)?;
+    let body = root.titled(title, ("sans-serif", 24)).map_err(text)?;
+    let cells = body.split_evenly(grid);
+    for (chart, cell) in charts.iter().zip(&cells) {
+        let time: Vec<&[f64]> = chart.lines.iter().map(|l| l.time).collect();
+        let values: Vec<&[f64]> = chart.lines.iter().map(|l| l.values.as_slice()).collect();
+        let (x_range, y_range) = (range(&time), chart.y_range.clone().unwrap_or_else(|| range(&values)));
+        let mut plot = ChartBuilder::on(cell)
+            .caption(&chart.title, ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x_range, y_range.clone())
+            .map_err(text)?;
+        plot.configure_mesh()
+            .x_desc("time (s)")
+            .y_desc(chart.y_label.as_str())
+            .y_label_formatter(&|v| tick(*v, y_range.end - y_range.start))
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(text)?;
+        for (k, line) in chart.lines.iter().enumerate() {
+            let color = PALETTE[k % PALETTE.len()];
+            let points = envelope(line.time, &line.values, y_range.clone());
+            plot.draw_series(LineSeries::new(points, color.stroke_width(1)))
+                .map_err(text)?
+                .label(line.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        plot.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(text)?;
+    }
+    Ok(())
 }
 
 /// Draws `panels` side by side under `title` into `path` (PNG or SVG by the extension).

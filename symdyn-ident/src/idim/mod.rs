@@ -1,0 +1,252 @@
+//! Dynamic parameters of a robot from measured motion and torques: the inverse dynamic identification model
+//! (IDIM) with ordinary and weighted least squares on the base regressor, excitation trajectories, validation,
+//! physical consistency and payload identification.
+//!
+//! # Input data
+//!
+//! A CSV file with a header row, every cell a number ([`Record::read_csv`], [`Columns`]). The default columns for
+//! an `n`-joint robot are
+//!
+//! | column | meaning |
+//! |---|---|
+//! | `t` | time (s), strictly increasing; the steps may be irregular |
+//! | `q1` … `qn` | joint positions (rad, or m for a prismatic joint) |
+//! | `qd1` … `qdn` | joint velocities (optional: used when all are present) |
+//! | `tau1` … `taun` | joint torques (N m, or N for a prismatic joint) |
+//!
+//! Other names are given through [`Columns`] (the EMPS file's `t_s`, `q_meas_m`, `u_V`), and a torque measured as a
+//! voltage through a per-joint gain: the EMPS motor force is `35.15065188 N/V · u_V`. Other columns are ignored.
+//! A cell that is not a finite number is an error naming the line and the column; a time that does not increase is
+//! an error naming the row.
+//!
+//! # Method
+//!
+//! 1. **Uniform grid** ([`Record::uniform`]): steps within 1 % of the median are taken as uniform; otherwise every
+//!    signal is resampled onto the median step by piecewise-cubic Hermite interpolation (the measured velocities
+//!    are the slopes of the positions when given).
+//! 2. **Preprocessing** ([`Preprocess`]): a zero-phase Butterworth low-pass (order 4, cutoff `fs/20` by default;
+//!    forward and backward) on the positions and measured velocities; velocities and accelerations by central
+//!    differences of the filtered signals; the regressor is evaluated at every sample, and its columns and the
+//!    torques pass through the same zero-phase filter (parallel filtering: the regressor is nonlinear in the
+//!    motion, and `sign q̇` jumps where the filtered torque cannot); the edges are dropped (`⌈5 fs/fc⌉` samples
+//!    each side) and the rest decimated by `⌊0.5 fs/fc⌋`, so that the filtered noise is nearly white from kept
+//!    sample to kept sample. Choose the cutoff about 5–10 times the highest frequency of the motion: a cutoff far
+//!    above it lets acceleration noise into the regressor and biases the inertias towards zero.
+//! 3. **Stacked regressor** ([`Observation`]): the model's base regressor `Y_b(q, q̇, q̇, q̈)` (the Slotine–Li
+//!    regressor with `q̇_r = q̇`, `q̈_r = q̈`: the inverse-dynamics regressor, `Y_b β = τ`) plus a viscous (`q̇_j`),
+//!    Coulomb (`sign q̇_j`) and offset (`1`) column per joint for each of `FVj`, `FCj`, `FOj` that is not already
+//!    a base parameter of the model ([`Layout`]), rows stacked sample by sample.
+//! 4. **Least squares** ([`estimate()`]): Householder QR of the column-scaled system, joint by joint (never the
+//!    normal equations); ordinary least squares, then weighted least squares (Gautier) with the rows of joint `j`
+//!    divided by `σ̂_j`, the standard deviation of joint `j`'s residual (`σ̂_j² = ‖ρ_j‖² / (r_j (1 − P/r))`, `r_j`
+//!    its rows, `P` parameters, `r` all rows), from the OLS residuals first, then re-estimated from the weighted
+//!    fit's until they settle. Standard deviations are the diagonal of `σ̂² (W_wᵀ W_w)⁻¹`,
+//!    `σ̂² = ‖ρ_w‖² / (r − P)`; relative standard deviations `100 σ/|θ|`. The condition number reported is that of
+//!    the stacked regressor with every column scaled to unit norm (rows unweighted). A singular value below
+//!    `10⁻⁹` × the largest is a rank deficiency: an error naming the parameters of each null direction.
+//! 5. **Essential parameters** (Pham and Gautier, [`EssentialOptions`]): the parameter with the largest relative
+//!    standard deviation is dropped and the rest estimated again, while that deviation is at least 10 % and the
+//!    weighted relative error grows by at most 1 percentage point over the full model's.
+//! 6. **Validation** ([`validate`]): the torques predicted through the model's inverse dynamics (plus the added
+//!    friction) on other data — a validation record, or by default the last 20 % of the run, held out of the
+//!    estimation — with the RMS error per joint and `100 ‖τ − τ̂‖/‖τ‖`.
+//!
+//! Real runs: `symdyn identify emps --data data_emps.csv --time-column t_s --q-columns q_meas_m --torque-column
+//! 1=u_V --gain 1=35.15065188` for the EMPS axis, and `symdyn identify panda --data panda.csv --cutoff 10` for the
+//! Panda log of Gaz et al. converted by the example `identify_panda_csv`.
+//!
+//! [`consistency`] checks the estimate for physical consistency (a completion to standard parameters with every
+//! link's pseudo-inertia positive definite) and offers the nearest consistent estimate; [`payload`] identifies a
+//! load on the last link of a known robot; [`excitation`] designs Fourier-series excitation trajectories.
+//!
+//! ```
+//! use generated::Emps;
+//! use symdyn_ident::idim::{Columns, IdentifyOptions, Record, identify};
+//!
+//! // A simulated EMPS run: force = M q̈ + Fv q̇ + Fc sign(q̇) + Fo, identified back (tests/idim.rs does more).
+//! let (m, fv, fc, fo) = (95.0, 200.0, 20.0, -3.0);
+//! let mut csv = String::from("t,q1,tau1\n");
+//! for k in 0..4000 {
+//!     let t = k as f64 * 1e-3;
+//!     let w = 2.0 * std::f64::consts::PI;
+//!     let (q, qd, qdd) = (0.1 * (w * t).sin() + 0.02 * (3.0 * w * t).cos(), 0.1 * w * (w * t).cos()
+//!         - 0.06 * w * (3.0 * w * t).sin(), -0.1 * w * w * (w * t).sin() - 0.18 * w * w * (3.0 * w * t).cos());
+//!     let force = m * qdd + fv * qd + fc * qd.signum() + fo;
+//!     csv.push_str(&format!("{t},{q},{force}\n"));
+//! }
+//! let record = Record::parse_csv(&csv, "emps.csv", &Columns::standard(1)).unwrap();
+//! let id = identify(&Emps, &record, None, &IdentifyOptions::default()).unwrap();
+//! let mass = id.estimate.values[id.estimate.index("M1").unwrap()];
+//! assert!((mass - m).abs() < 0.01 * m, "M1 = {mass}");
+//! ```
+//!
+//! [`Columns`]: crate::idim::Columns
+//! [`EssentialOptions`]: crate::idim::EssentialOptions
+//! [`Layout`]: crate::idim::Layout
+//! [`Observation`]: crate::idim::Observation
+//! [`Preprocess`]: crate::idim::Preprocess
+//! [`Record::read_csv`]: crate::idim::Record::read_csv
+//! [`Record::uniform`]: crate::idim::Record::uniform
+//! [`consistency`]: crate::idim::consistency
+//! [`estimate()`]: crate::idim::estimate()
+//! [`excitation`]: crate::idim::excitation
+//! [`payload`]: crate::idim::payload
+//! [`validate`]: crate::idim::validate()
+
+pub mod consistency;
+pub mod estimate;
+pub mod excitation;
+pub mod filter;
+pub(crate) mod lsq;
+pub mod payload;
+pub mod pipeline;
+pub mod preprocess;
+pub mod record;
+pub mod regressor;
+pub mod validation;
+
+pub use consistency::{Consistency, ConsistencyOptions, check_consistency};
+pub use estimate::{EssentialOptions, Estimate, EstimateOptions, Weighting, estimate};
+pub use excitation::{Excitation, ExcitationOptions, FourierTrajectory, design_excitation};
+pub use payload::{Payload, PayloadIdentification, PayloadOptions, identify_payload};
+pub use pipeline::{Identification, IdentifyOptions, identify, prepare, simulate};
+pub use preprocess::{Prepared, Preprocess, Preprocessing, Samples};
+pub use record::{Columns, Record, Uniform, Velocities};
+pub use regressor::{FrictionKind, FrictionTerms, Layout, Observation};
+pub use validation::{Validation, validate};
+
+use crate::data::DataError;
+
+/// What went wrong in an identification, naming the data source, the row, the column, the joint or the parameters.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IdimError {
+    /// The CSV file cannot be read, a cell is not a finite number (line and column named), or a column is missing.
+    #[error(transparent)]
+    Data(#[from] DataError),
+    /// The number of columns (or signals, or gains) given differs from the robot's number of joints.
+    #[error("{input}: {got} {what} given, but the robot has {joints} joints")]
+    ColumnCount {
+        /// The data source.
+        input: String,
+        /// What was counted.
+        what: &'static str,
+        /// How many there are.
+        got: usize,
+        /// The robot's joints.
+        joints: usize,
+    },
+    /// Only some of the velocity columns are in the file.
+    #[error(
+        "{input}: the velocity columns are incomplete: found {} but not {} (give all or none, or ignore velocities)",
+        present.join(", "), missing.join(", ")
+    )]
+    PartialVelocities {
+        /// The data source.
+        input: String,
+        /// The velocity columns found.
+        present: Vec<String>,
+        /// The velocity columns missing.
+        missing: Vec<String>,
+    },
+    /// A signal has a different number of samples than the time stamps.
+    #[error("{input}: signal `{signal}` has {got} samples, the time has {want}")]
+    Length {
+        /// The data source.
+        input: String,
+        /// The signal.
+        signal: String,
+        /// Its samples.
+        got: usize,
+        /// The time stamps.
+        want: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("{input}: row {row}, signal `{signal}`: {value} is not a finite number")]
+    NotFinite {
+        /// The data source.
+        input: String,
+        /// 1-based data row (the header not counted).
+        row: usize,
+        /// The signal (`t`, `qj`, `qdj`, `tauj`).
+        signal: String,
+        /// The value.
+        value: f64,
+    },
+    /// The time stamps do not increase strictly.
+    #[error("{input}: row {row}: the time {time} s does not increase (the row before has {previous} s)")]
+    NonMonotonicTime {
+        /// The data source.
+        input: String,
+        /// 1-based data row (the header not counted).
+        row: usize,
+        /// Its time.
+        time: f64,
+        /// The previous row's time.
+        previous: f64,
+    },
+    /// Not enough samples.
+    #[error("{input}: {samples} samples are too few for {reason}: at least {needed} are needed")]
+    TooShort {
+        /// The data source.
+        input: String,
+        /// Samples (or rows) available.
+        samples: usize,
+        /// Samples (or rows) needed.
+        needed: usize,
+        /// What needs them.
+        reason: &'static str,
+    },
+    /// An option has an invalid value.
+    #[error("{option}: {message}")]
+    InvalidOption {
+        /// The option.
+        option: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+    /// The motion does not excite every parameter: the stacked regressor is rank-deficient.
+    #[error(
+        "the regressor has rank {rank} of {columns}: the data do not determine these parameters: {} (undetermined \
+         combinations: {}); excite the motion more, or remove the parameters from the model",
+        parameters.join(", "), directions.join("; ")
+    )]
+    RankDeficient {
+        /// The rank.
+        rank: usize,
+        /// Columns (parameters).
+        columns: usize,
+        /// The parameters in the undetermined directions.
+        parameters: Vec<String>,
+        /// Each undetermined direction of the column-scaled parameters, as a combination.
+        directions: Vec<String>,
+    },
+    /// The model's standard parameters are not laid out per link as documented.
+    #[error(
+        "{robot}: standard parameter {index} is `{name}`, expected `{expected}` (links of XX XY XZ YY YZ ZZ MX MY MZ \
+         M, then drive terms)"
+    )]
+    StandardLayout {
+        /// The robot.
+        robot: String,
+        /// Index of the parameter.
+        index: usize,
+        /// Its name.
+        name: String,
+        /// The name expected there.
+        expected: String,
+    },
+    /// The excitation design cannot satisfy the limits of a joint.
+    #[error("joint {joint}: {message}")]
+    Excitation {
+        /// 1-based joint.
+        joint: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// No parameter of the payload can be identified from the data.
+    #[error("{message}")]
+    Payload {
+        /// What is wrong.
+        message: String,
+    },
+}

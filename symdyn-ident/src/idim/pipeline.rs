@@ -1,0 +1,142 @@
+//! The whole identification of a record: resampling, preprocessing, the stacked regressor, the estimate, and the
+//! torque prediction on the estimation data and on held-out data.
+
+use symdyn_model::RobotModel;
+
+use super::IdimError;
+use super::estimate::{Estimate, EstimateOptions, estimate};
+use super::preprocess::{Prepared, Preprocess, Preprocessing, Samples};
+use super::record::Record;
+use super::regressor::{FrictionTerms, Layout, Observation};
+use super::validation::{Validation, validate};
+
+/// Options of [`identify`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentifyOptions {
+    /// Filtering, differentiation, decimation.
+    pub preprocess: Preprocess,
+    /// Friction columns added where the model lacks them.
+    pub friction: FrictionTerms,
+    /// Least squares.
+    pub estimate: EstimateOptions,
+    /// Without a validation record: the fraction of the run used for the estimation, the rest held out for the
+    /// validation figure. Default `Some(0.8)` (the last 20 % held out); `None` estimates from the whole run and
+    /// reports no validation.
+    pub estimation_fraction: Option<f64>,
+}
+
+impl Default for IdentifyOptions {
+    fn default() -> IdentifyOptions {
+        IdentifyOptions {
+            preprocess: Preprocess::default(),
+            friction: FrictionTerms::default(),
+            estimate: EstimateOptions::default(),
+            estimation_fraction: Some(0.8),
+        }
+    }
+}
+
+/// The result of [`identify`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identification<const N: usize> {
+    /// The parameters identified.
+    pub layout: Layout,
+    /// The estimate and its statistics.
+    pub estimate: Estimate,
+    /// The preprocessing of the estimation data.
+    pub preprocessing: Preprocessing,
+    /// The estimation samples (filtered and decimated).
+    pub samples: Samples<N>,
+    /// Measured against predicted torques on the estimation data.
+    pub fit: Validation<N>,
+    /// Measured against predicted torques on the validation data: the validation record, or the held-out end of
+    /// the run.
+    pub validation: Option<Validation<N>>,
+}
+
+/// The record(s) the estimation and the validation use, following `estimation_fraction`.
+pub fn estimation_and_validation(
+    data: &Record,
+    validation: Option<&Record>,
+    estimation_fraction: Option<f64>,
+) -> Result<(Record, Option<Record>), IdimError> {
+    match (validation, estimation_fraction) {
+        (Some(v), _) => Ok((data.clone(), Some(v.clone()))),
+        (None, Some(f)) => {
+            let (a, b) = data.split(f)?;
+            Ok((a, Some(b)))
+        }
+        (None, None) => Ok((data.clone(), None)),
+    }
+}
+
+/// Preprocesses a record: uniform grid, filtering, differentiation, decimation.
+pub fn prepare<const N: usize>(record: &Record, options: &Preprocess) -> Result<Prepared<N>, IdimError> {
+    if record.joints() != N {
+        return Err(IdimError::ColumnCount {
+            input: record.source.clone(),
+            what: "position signals",
+            got: record.joints(),
+            joints: N,
+        });
+    }
+    options.run(&record.uniform()?)
+}
+
+/// Identifies the base parameters of `model` and the friction of `options.friction` from `data`; validates on
+/// `validation` or, without it, on the held-out end of `data` (see [`IdentifyOptions::estimation_fraction`]).
+pub fn identify<M: RobotModel<N, B>, const N: usize, const B: usize>(
+    model: &M,
+    data: &Record,
+    validation: Option<&Record>,
+    options: &IdentifyOptions,
+) -> Result<Identification<N>, IdimError> {
+    let (estimation, check) = estimation_and_validation(data, validation, options.estimation_fraction)?;
+    let prepared = prepare::<N>(&estimation, &options.preprocess)?;
+    let layout = Layout::new(model, &options.friction);
+    let obs = Observation::build(model, &layout, &prepared);
+    let estimate = estimate(&obs, &layout.names, &options.estimate)?;
+    let fit = validate(model, &layout, &estimate.values, &prepared);
+    let validation = match &check {
+        Some(record) => {
+            let other = prepare::<N>(record, &options.preprocess)?;
+            Some(validate(model, &layout, &estimate.values, &other))
+        }
+        None => None,
+    };
+    let samples = prepared.samples();
+    Ok(Identification { layout, estimate, preprocessing: prepared.report, samples, fit, validation })
+}
+
+/// A noise-free record of `model` following `trajectory`: positions, velocities and the torques of parameters
+/// `theta` (in the order of `layout.names`: base parameters, then added friction) sampled at `rate` Hz from 0 to the
+/// trajectory's duration, for trying the identification on data with a known answer.
+pub fn simulate<M: RobotModel<N, B>, T: symdyn_control::Trajectory<N>, const N: usize, const B: usize>(
+    model: &M,
+    layout: &Layout,
+    theta: &[f64],
+    trajectory: &T,
+    rate: f64,
+) -> Result<Record, IdimError> {
+    if theta.len() != layout.len() {
+        return Err(IdimError::InvalidOption {
+            option: "theta",
+            message: format!("{} values for the {} parameters of the layout", theta.len(), layout.len()),
+        });
+    }
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(IdimError::InvalidOption { option: "rate", message: format!("{rate} Hz is not positive") });
+    }
+    let count = (trajectory.duration() * rate).floor() as usize + 1;
+    let time: Vec<f64> = (0..count).map(|k| k as f64 / rate).collect();
+    let mut q = Vec::with_capacity(count);
+    let mut qd = Vec::with_capacity(count);
+    let mut tau = Vec::with_capacity(count);
+    for &t in &time {
+        let r = trajectory.reference(t);
+        q.push(r.q);
+        qd.push(r.qd);
+        tau.push(layout.torque(model, &r.q, &r.qd, &r.qdd, theta));
+    }
+    Record::from_samples(&format!("simulated {}", model.name()), &time, &q, Some(&qd), &tau)
+}

@@ -1,0 +1,241 @@
+//! IDIM on simulated data with a known answer: base parameters recovered from noise-free data, standard deviations
+//! consistent with injected noise, the CSV input (renamed columns, a voltage gain, irregular time stamps), the
+//! condition number checked against an independent SVD, and bad data named.
+
+use generated::{Emps, Puma5603Dof, Scara};
+use nalgebra::DMatrix;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use symdyn_ident::idim::{
+    Columns, ExcitationOptions, FourierTrajectory, FrictionTerms, IdentifyOptions, IdimError, Layout, Observation,
+    Record, Velocities, design_excitation, identify, prepare, simulate,
+};
+use symdyn_model::RobotModel;
+
+/// A standard normal sample.
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// An optimized excitation of the 3-DOF PUMA (few iterations: debug builds run the tests).
+fn puma_excitation() -> FourierTrajectory<3> {
+    let options = ExcitationOptions { iterations: 60, seed: 3, ..ExcitationOptions::default() };
+    design_excitation(&Puma5603Dof, &options).expect("the PUMA's regressor can be excited").trajectory
+}
+
+/// The EMPS run `force = M q̈ + Fv q̇ + Fc sign(q̇) + Fo` along two sines, with the time stamps `time`.
+fn emps_motion(t: f64) -> (f64, f64, f64) {
+    let w = 2.0 * std::f64::consts::PI * 0.5;
+    let q = 0.12 + 0.08 * (w * t).sin() + 0.02 * (3.0 * w * t).cos();
+    let qd = 0.08 * w * (w * t).cos() - 0.06 * w * (3.0 * w * t).sin();
+    let qdd = -0.08 * w * w * (w * t).sin() - 0.18 * w * w * (3.0 * w * t).cos();
+    (q, qd, qdd)
+}
+
+const EMPS_TRUTH: [f64; 4] = [95.0, 200.0, 20.0, -3.0];
+
+fn emps_force(qd: f64, qdd: f64) -> f64 {
+    let [m, fv, fc, fo] = EMPS_TRUTH;
+    m * qdd + fv * qd + fc * qd.signum() + fo
+}
+
+#[test]
+fn noise_free_data_give_the_base_parameters_within_one_percent() {
+    let model = Puma5603Dof;
+    let trajectory = puma_excitation();
+    let layout = Layout::new(&model, &FrictionTerms::default());
+    assert_eq!(layout.len(), 25, "the 3-DOF PUMA has viscous, Coulomb and offset friction already: {:?}", layout.names);
+    let truth = model.nominal_base_parameters().to_vec();
+    let record = simulate(&model, &layout, &truth, &trajectory, 200.0).expect("simulated");
+    let id = identify(&model, &record, None, &IdentifyOptions::default()).expect("identified");
+    let largest = truth.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, name) in id.estimate.names.iter().enumerate() {
+        let (got, want) = (id.estimate.values[i], truth[i]);
+        let tol = 0.01 * want.abs() + 1e-6 * largest;
+        assert!((got - want).abs() <= tol, "{name}: got {got}, want {want} (tolerance {tol:e})");
+    }
+    let held_out = id.validation.as_ref().expect("the last 20 % are held out");
+    assert!(held_out.relative_error_percent < 0.05, "held-out error {} %", held_out.relative_error_percent);
+    assert!(id.estimate.relative_error_percent < 0.05, "estimation error {} %", id.estimate.relative_error_percent);
+    assert!(id.estimate.condition_number < 50.0, "condition number {}", id.estimate.condition_number);
+}
+
+#[test]
+fn condition_number_is_that_of_the_column_scaled_stacked_regressor() {
+    let model = Puma5603Dof;
+    let layout = Layout::new(&model, &FrictionTerms::default());
+    let truth = model.nominal_base_parameters().to_vec();
+    let record = simulate(&model, &layout, &truth, &puma_excitation(), 200.0).expect("simulated");
+    let options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+    let id = identify(&model, &record, None, &options).expect("identified");
+    // Independently: the same stacked matrix, columns scaled to unit norm, through a dense SVD.
+    let prepared = prepare::<3>(&record, &options.preprocess).expect("prepared");
+    let obs = Observation::build(&model, &layout, &prepared);
+    let mut w = DMatrix::from_row_slice(obs.rows(), obs.columns, &obs.w);
+    for mut column in w.column_iter_mut() {
+        let norm = column.norm();
+        column /= norm;
+    }
+    let sv = w.svd(false, false).singular_values;
+    let want = sv.max() / sv.min();
+    let got = id.estimate.condition_number;
+    assert!((got - want).abs() <= 1e-8 * want, "condition number: got {got}, want {want}");
+}
+
+#[test]
+fn reported_standard_deviations_match_the_spread_over_noisy_repetitions() {
+    let model = Emps;
+    let rate = 1000.0;
+    let time: Vec<f64> = (0..3000).map(|k| k as f64 / rate).collect();
+    let motion: Vec<(f64, f64, f64)> = time.iter().map(|&t| emps_motion(t)).collect();
+    let q: Vec<[f64; 1]> = motion.iter().map(|m| [m.0]).collect();
+    let clean: Vec<f64> = motion.iter().map(|m| emps_force(m.1, m.2)).collect();
+    let noise = 8.0;
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let reps = 30;
+    let mut values = Vec::new();
+    let mut variances = [0.0; 4];
+    let options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+    for _ in 0..reps {
+        let tau: Vec<[f64; 1]> = clean.iter().map(|f| [f + noise * gaussian(&mut rng)]).collect();
+        let record = Record::from_samples("noisy EMPS", &time, &q, None, &tau).expect("valid");
+        let id = identify(&model, &record, None, &options).expect("identified");
+        for (v, s) in variances.iter_mut().zip(&id.estimate.std) {
+            *v += s * s / reps as f64;
+        }
+        values.push(id.estimate.values);
+    }
+    for (i, name) in Emps::BASE_PARAMETER_NAMES.iter().enumerate() {
+        let mean = values.iter().map(|v| v[i]).sum::<f64>() / reps as f64;
+        let spread = (values.iter().map(|v| (v[i] - mean).powi(2)).sum::<f64>() / (reps - 1) as f64).sqrt();
+        let reported = variances[i].sqrt();
+        let ratio = spread / reported;
+        assert!(
+            (0.7..1.45).contains(&ratio),
+            "{name}: empirical spread {spread:.4e} over {reps} runs, reported std {reported:.4e} (ratio {ratio:.3})"
+        );
+        let bias = (mean - EMPS_TRUTH[i]).abs();
+        assert!(
+            bias < 4.0 * spread / (reps as f64).sqrt() + 1e-3 * EMPS_TRUTH[i].abs(),
+            "{name}: mean {mean} vs {}",
+            EMPS_TRUTH[i]
+        );
+    }
+}
+
+#[test]
+fn emps_like_csv_with_renamed_columns_a_voltage_gain_and_irregular_time() {
+    // Irregular stamps: ±0.3 ms of jitter around 1 ms and a few dropped samples, as in the Panda log.
+    let gain = 35.15065188;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut csv = String::from("t_s,q_ref_m,q_meas_m,u_V\n");
+    let mut t = 0.0;
+    for k in 0..6000 {
+        let (q, qd, qdd) = emps_motion(t);
+        csv.push_str(&format!("{t},{},{q},{}\n", q + 1e-4, emps_force(qd, qdd) / gain));
+        t += 1e-3 + 3e-4 * (2.0 * rng.random::<f64>() - 1.0) + if k % 997 == 0 { 4e-3 } else { 0.0 };
+    }
+    let columns = Columns {
+        time: "t_s".into(),
+        q: vec!["q_meas_m".into()],
+        qd: Velocities::Ignore,
+        tau: vec!["u_V".into()],
+        gains: vec![gain],
+    };
+    let record = Record::parse_csv(&csv, "emps.csv", &columns).expect("parsed");
+    let uniform = record.uniform().expect("resampled");
+    assert!(uniform.resampled && uniform.irregular_steps > 100, "irregular steps: {}", uniform.irregular_steps);
+    let id = identify(&Emps, &record, None, &IdentifyOptions::default()).expect("identified");
+    for (i, want) in EMPS_TRUTH.iter().enumerate() {
+        let got = id.estimate.values[i];
+        assert!((got - want).abs() <= 0.01 * want.abs(), "{}: got {got}, want {want}", id.estimate.names[i]);
+    }
+    let essential = id.estimate.essential.as_ref().expect("searched");
+    assert_eq!(essential.kept.len(), 4, "every EMPS parameter is essential: {essential:?}");
+}
+
+#[test]
+fn a_nan_cell_is_named_by_line_and_column() {
+    let csv = "t,q1,tau1\n0,0,1\n0.001,0.1,nan\n0.002,0.2,1\n";
+    let e = Record::parse_csv(csv, "bad.csv", &Columns::standard(1)).expect_err("NaN");
+    let text = e.to_string();
+    assert!(text.contains("bad.csv") && text.contains("line 3") && text.contains("`tau1`"), "{text}");
+    let q = [[0.0], [f64::NAN], [0.1]];
+    let e = Record::from_samples("memory", &[0.0, 0.1, 0.2], &q, None, &[[0.0]; 3]).expect_err("NaN");
+    assert!(matches!(&e, IdimError::NotFinite { row: 2, signal, .. } if signal == "q1"), "{e}");
+}
+
+#[test]
+fn time_that_does_not_increase_is_named_by_row() {
+    let csv = "t,q1,tau1\n0,0,1\n0.001,0.1,1\n0.003,0.2,1\n0.002,0.3,1\n";
+    let e = Record::parse_csv(csv, "time.csv", &Columns::standard(1)).expect_err("time goes back");
+    assert!(matches!(e, IdimError::NonMonotonicTime { row: 4, .. }), "{e}");
+    assert!(e.to_string().contains("row 4"), "{e}");
+}
+
+#[test]
+fn missing_and_partial_columns_are_errors() {
+    let csv = "t,q1,q2,qd1,tau1,tau2\n0,0,0,0,1,1\n";
+    let e = Record::parse_csv(csv, "partial.csv", &Columns::standard(2)).expect_err("qd2 missing");
+    assert!(e.to_string().contains("qd2"), "{e}");
+    let e = Record::parse_csv("t,q1\n0,0\n", "missing.csv", &Columns::standard(1)).expect_err("no tau1");
+    assert!(e.to_string().contains("no column `tau1`"), "{e}");
+}
+
+#[test]
+fn too_short_a_record_is_an_error() {
+    let time: Vec<f64> = (0..150).map(|k| k as f64 * 1e-3).collect();
+    let q: Vec<[f64; 1]> = time.iter().map(|&t| [emps_motion(t).0]).collect();
+    let tau: Vec<[f64; 1]> = time.iter().map(|&t| [emps_force(emps_motion(t).1, emps_motion(t).2)]).collect();
+    let record = Record::from_samples("short", &time, &q, None, &tau).expect("valid");
+    let e = identify(&Emps, &record, None, &IdentifyOptions::default()).expect_err("150 samples");
+    assert!(matches!(e, IdimError::TooShort { samples: 120, .. }), "{e}");
+    assert!(e.to_string().contains("too few"), "{e}");
+}
+
+#[test]
+fn a_joint_that_does_not_move_makes_the_regressor_rank_deficient() {
+    let model = Puma5603Dof;
+    let mut trajectory = puma_excitation();
+    for l in 0..trajectory.harmonics() {
+        trajectory.a[l][0] = 0.0;
+        trajectory.b[l][0] = 0.0;
+    }
+    let layout = Layout::new(&model, &FrictionTerms::default());
+    let truth = model.nominal_base_parameters().to_vec();
+    let record = simulate(&model, &layout, &truth, &trajectory, 200.0).expect("simulated");
+    let e = identify(&model, &record, None, &IdentifyOptions::default()).expect_err("joint 1 still");
+    let IdimError::RankDeficient { parameters, rank, columns, .. } = &e else { panic!("want RankDeficient, got {e}") };
+    for name in ["ZZR1", "FV1", "FC1"] {
+        assert!(parameters.iter().any(|p| p == name), "{name} should be named: {e}");
+    }
+    assert!(*rank < *columns && !parameters.iter().any(|p| p == "FO2"), "{e}");
+}
+
+#[test]
+fn an_offset_on_a_vertical_prismatic_joint_duplicates_its_gravity_term() {
+    // SCARA joint 3 slides along gravity: its torque has the constant MR3·g, which an offset FO3 cannot be told
+    // apart from.
+    let model = Scara;
+    let with_offsets = ExcitationOptions::<4> { iterations: 5, ..ExcitationOptions::default() };
+    let e = design_excitation(&model, &with_offsets).expect_err("FO3 duplicates MR3");
+    let text = e.to_string();
+    assert!(text.contains("MR3") && text.contains("FO3"), "{text}");
+    let friction = FrictionTerms { offset: false, ..FrictionTerms::default() };
+    let options = ExcitationOptions::<4> { iterations: 30, friction, ..ExcitationOptions::default() };
+    let trajectory = design_excitation(&model, &options).expect("without offsets").trajectory;
+    let layout = Layout::new(&model, &friction);
+    let truth: Vec<f64> = model.nominal_base_parameters().iter().copied().chain([0.8, 0.6, 2.0, 0.3]).collect();
+    assert_eq!(layout.names[15..], ["FC1", "FC2", "FC3", "FC4"], "Coulomb columns added");
+    let record = simulate(&model, &layout, &truth, &trajectory, 200.0).expect("simulated");
+    let id = identify(&model, &record, None, &IdentifyOptions { friction, ..IdentifyOptions::default() })
+        .expect("identified");
+    for (i, name) in id.estimate.names.iter().enumerate() {
+        let (got, want) = (id.estimate.values[i], truth[i]);
+        assert!((got - want).abs() <= 0.01 * want.abs() + 1e-4, "{name}: got {got}, want {want}");
+    }
+    let with_offset = identify(&model, &record, None, &IdentifyOptions::default()).expect_err("FO3 again");
+    assert!(with_offset.to_string().contains("FO3"), "{with_offset}");
+}

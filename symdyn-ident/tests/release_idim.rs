@@ -1,0 +1,138 @@
+//! Release-build identification runs of the big arms (`cargo test --release -p symdyn-ident --test release_idim`):
+//! the 7-DOF Panda model along an optimized Fourier trajectory (base parameters within 1 % from noise-free data, a
+//! payload within 2 %), and the 6-DOF PUMA's reported standard deviations against the spread over seeded noisy
+//! repetitions.
+
+#[cfg(not(debug_assertions))]
+mod release {
+    use generated::{Panda, Puma560};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+    use symdyn_ident::idim::{
+        ExcitationOptions, FrictionTerms, IdentifyOptions, Layout, PayloadOptions, design_excitation, identify,
+        identify_payload, simulate,
+    };
+    use symdyn_model::RobotModel;
+
+    fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+        let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+        let u2: f64 = rng.random();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+
+    fn panda_excitation() -> symdyn_ident::idim::FourierTrajectory<7> {
+        let options = ExcitationOptions { iterations: 150, seed: 21, ..ExcitationOptions::default() };
+        let ex = design_excitation(&Panda, &options).expect("designed");
+        assert!(ex.condition_number < ex.initial_condition_number, "the optimizer improves the start");
+        ex.trajectory
+    }
+
+    #[test]
+    fn panda_base_parameters_within_one_percent_from_noise_free_data() {
+        let model = Panda;
+        let layout = Layout::new(&model, &FrictionTerms::default());
+        let offsets = ["FO1", "FO2", "FO3", "FO4", "FO5", "FO6", "FO7"];
+        assert_eq!(layout.names[62..], offsets, "the Panda description has no offsets: they are added");
+        let truth: Vec<f64> =
+            model.nominal_base_parameters().iter().copied().chain([0.2, -0.3, 0.1, 0.25, -0.05, 0.08, 0.03]).collect();
+        let record = simulate(&model, &layout, &truth, &panda_excitation(), 500.0).expect("simulated");
+        let id = identify(&model, &record, None, &IdentifyOptions::default()).expect("identified");
+        let largest = truth.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (i, name) in id.estimate.names.iter().enumerate() {
+            let (got, want) = (id.estimate.values[i], truth[i]);
+            let tol = 0.01 * want.abs() + 1e-6 * largest;
+            assert!((got - want).abs() <= tol, "{name}: got {got}, want {want} (tolerance {tol:e})");
+        }
+        let held_out = id.validation.as_ref().expect("held out").relative_error_percent;
+        assert!(held_out < 0.05, "held-out relative error {held_out} %");
+    }
+
+    #[test]
+    fn puma_standard_deviations_match_the_spread_over_noisy_repetitions() {
+        let model = Puma560;
+        let options = ExcitationOptions { iterations: 100, seed: 5, ..ExcitationOptions::default() };
+        let trajectory = design_excitation(&model, &options).expect("designed").trajectory;
+        let layout = Layout::new(&model, &FrictionTerms::default());
+        let truth = model.nominal_base_parameters().to_vec();
+        let clean = simulate(&model, &layout, &truth, &trajectory, 500.0).expect("simulated");
+        // Different noise per joint, so that the weighting matters.
+        let noise = [0.8, 1.2, 0.6, 0.05, 0.04, 0.03];
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let reps = 40;
+        let p = layout.len();
+        let mut values = Vec::new();
+        let mut variances = vec![0.0; p];
+        let id_options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+        for _ in 0..reps {
+            let mut record = clean.clone();
+            for (j, tau) in record.tau.iter_mut().enumerate() {
+                tau.iter_mut().for_each(|v| *v += noise[j] * gaussian(&mut rng));
+            }
+            let id = identify(&model, &record, None, &id_options).expect("identified");
+            for (v, s) in variances.iter_mut().zip(&id.estimate.std) {
+                *v += s * s / reps as f64;
+            }
+            values.push(id.estimate.values);
+        }
+        let mut ratios = Vec::new();
+        for i in 0..p {
+            let mean = values.iter().map(|v| v[i]).sum::<f64>() / reps as f64;
+            let spread = (values.iter().map(|v| (v[i] - mean).powi(2)).sum::<f64>() / (reps - 1) as f64).sqrt();
+            let reported = variances[i].sqrt();
+            let ratio = spread / reported;
+            assert!(
+                (0.6..1.6).contains(&ratio),
+                "{}: empirical spread {spread:.4e} over {reps} runs, reported {reported:.4e} (ratio {ratio:.3})",
+                layout.names[i]
+            );
+            ratios.push(ratio);
+        }
+        ratios.sort_by(f64::total_cmp);
+        let median = ratios[p / 2];
+        assert!((0.85..1.2).contains(&median), "median ratio of spread to reported std {median:.3}");
+    }
+
+    #[test]
+    fn a_panda_payload_is_recovered_within_two_percent() {
+        let model = Panda;
+        let (m, c, i_c) = (1.2, [0.01, -0.02, 0.09], [0.004, 0.005, 0.003]);
+        let [x, y, z] = c;
+        let load = [
+            i_c[0] + m * (y * y + z * z),
+            -m * x * y,
+            -m * x * z,
+            i_c[1] + m * (x * x + z * z),
+            -m * y * z,
+            i_c[2] + m * (x * x + y * y),
+            m * x,
+            m * y,
+            m * z,
+            m,
+        ];
+        let mut pi = model.nominal_standard_parameters().to_vec();
+        for (k, v) in load.iter().enumerate() {
+            pi[60 + k] += v;
+        }
+        let beta = model.base_parameters_of(&pi).expect("91 standard parameters");
+        let layout = Layout::new(&model, &FrictionTerms::none());
+        let record = simulate(&model, &layout, &beta, &panda_excitation(), 500.0).expect("simulated");
+        let id = identify_payload(&model, &record, None, &PayloadOptions::default()).expect("identified");
+        let p = &id.payload;
+        assert!(p.identifiable.iter().all(|&b| b), "all ten identifiable on the Panda: {:?}", p.identifiable);
+        let (mass, _) = p.mass.expect("mass");
+        assert!((mass - m).abs() <= 0.02 * m, "mass: got {mass}, want {m}");
+        let (com, _) = p.com.expect("centre of mass");
+        for a in 0..3 {
+            assert!((com[a] - c[a]).abs() <= 0.02 * c[a].abs(), "COM[{a}]: got {}, want {}", com[a], c[a]);
+        }
+        let inertia = p.inertia_com.expect("inertia");
+        for a in 0..3 {
+            assert!(
+                (inertia[a][a] - i_c[a]).abs() <= 0.02 * i_c[a],
+                "I_c[{a}][{a}]: got {}, want {}",
+                inertia[a][a],
+                i_c[a]
+            );
+        }
+    }
+}

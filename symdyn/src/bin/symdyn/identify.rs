@@ -1,0 +1,637 @@
+//! `symdyn identify`: the dynamic parameters of a built-in robot from a measured run — the base parameters and
+//! friction by weighted least squares on the base regressor (IDIM), their standard deviations, the condition
+//! number, the essential parameters, physical consistency, the torque error on held-out or validation data, a plot
+//! of measured against predicted torques; or, with `--payload`, a load on the last link of the known robot.
+//!
+//! The method is `symdyn_ident::idim`'s (its module documentation has the details).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow, bail};
+use serde::Serialize;
+use symdyn_ident::idim::payload::PAYLOAD_PARAMETERS;
+use symdyn_ident::idim::{
+    Columns, ConsistencyOptions, Estimate, EstimateOptions, FrictionTerms, IdentifyOptions, PayloadOptions, Preprocess,
+    Preprocessing, Record, Validation, Velocities, Weighting, check_consistency, identify, identify_payload, validate,
+};
+use symdyn_model::RobotModel;
+
+use crate::d2c::g5;
+use crate::models::{self, ModelVisitor};
+use crate::plot::{Chart, Line};
+
+/// The CSV format, shown by `symdyn identify --help`.
+const CSV_HELP: &str = "\
+CSV input (--data, --validate): a header row, then one row per sample, every cell a number.
+  t            time (s), strictly increasing; irregular steps are resampled onto the median step
+               (piecewise-cubic Hermite) when any step is more than 1 % off the median
+  q1 .. qn     joint positions (rad, or m for a prismatic joint)
+  qd1 .. qdn   joint velocities (optional: used when all are present; see --no-velocities)
+  tau1 .. taun joint torques (N m, or N for a prismatic joint)
+Other columns are ignored. Other names: --time-column, --q-columns, --qd-columns, --tau-columns (one name per
+joint, comma-separated) or --torque-column J=NAME for one joint; a torque measured as a voltage takes a gain:
+--gain J=GAIN multiplies column J (the EMPS axis: --torque-column 1=u_V --gain 1=35.15065188).
+
+Method: zero-phase Butterworth low-pass (forward and backward) on positions, velocities and torques; central
+differences; the regressor columns filtered like the torques (parallel filtering); edges dropped; decimation;
+the base regressor Y_b(q, q̇, q̇, q̈) plus viscous, Coulomb and offset columns for the friction terms the model
+lacks; ordinary, then weighted least squares (per-joint noise variance) by Householder QR. The condition number
+is that of the stacked regressor with every column scaled to unit norm. Without --validate the last 20 % of the
+run (--holdout) is held out of the estimation and gives the validation error; --holdout 0 uses the whole run
+and reports no validation error (null in JSON).
+
+Examples:
+  symdyn identify emps --data data_emps.csv --time-column t_s --q-columns q_meas_m \\
+      --torque-column 1=u_V --gain 1=35.15065188 --validate data_emps_pulses.csv
+  symdyn identify panda --data panda.csv --cutoff 10 --plot torques.png";
+
+/// Arguments of `symdyn identify`.
+#[derive(Debug, Clone, clap::Args)]
+#[command(after_long_help = CSV_HELP)]
+pub struct IdentifyArgs {
+    /// The robot: a built-in robot with a compiled model (emps, panda, puma560, puma560_3dof, puma560_urdf, scara).
+    #[arg(value_name = "ROBOT")]
+    pub robot: String,
+    /// The measured run (CSV; see below for the columns).
+    #[arg(long, value_name = "FILE.csv")]
+    pub data: PathBuf,
+    /// A second run (same columns) on which the torque prediction is validated; the whole --data run is then used
+    /// for the estimation.
+    #[arg(long, value_name = "FILE.csv")]
+    pub validate: Option<PathBuf>,
+    /// Identify a load on the last link instead, the robot's own parameters being the description's.
+    #[arg(long)]
+    pub payload: bool,
+    /// Draw measured against predicted torques, joint by joint, to FILE (.png or .svg).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Print exactly one JSON object on stdout: robot, parameters [{name, value, std, relative_std_percent}],
+    /// condition_number, rms_error (per joint), relative_error_percent, validation_relative_error_percent (or null).
+    #[arg(long)]
+    pub json: bool,
+    /// The time column.
+    #[arg(long, value_name = "COL", default_value = "t")]
+    pub time_column: String,
+    /// The position columns, one per joint (default q1..qn).
+    #[arg(long, value_name = "COL,...")]
+    pub q_columns: Option<String>,
+    /// The velocity columns, one per joint (default qd1..qdn when present).
+    #[arg(long, value_name = "COL,...")]
+    pub qd_columns: Option<String>,
+    /// The torque columns, one per joint (default tau1..taun).
+    #[arg(long, value_name = "COL,...")]
+    pub tau_columns: Option<String>,
+    /// The torque column of one joint (1-based), e.g. 1=u_V; may be repeated.
+    #[arg(long = "torque-column", value_name = "J=COL")]
+    pub torque_column: Vec<String>,
+    /// A gain for one joint's torque column (1-based), e.g. 1=35.15065188 for a force measured as a voltage; may
+    /// be repeated.
+    #[arg(long = "gain", value_name = "J=GAIN", allow_hyphen_values = true)]
+    pub gain: Vec<String>,
+    /// Ignore measured velocities: differentiate the positions.
+    #[arg(long)]
+    pub no_velocities: bool,
+    /// Cutoff of the low-pass filter in Hz (default: the sampling rate / 20). Choose about 5 to 10 times the
+    /// highest frequency of the motion: a high cutoff lets acceleration noise bias the inertias.
+    #[arg(long, value_name = "HZ")]
+    pub cutoff: Option<f64>,
+    /// Order of the Butterworth low-pass.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub filter_order: usize,
+    /// Keep every D-th sample after filtering (default: rate / (2 · cutoff)).
+    #[arg(long, value_name = "D")]
+    pub decimate: Option<usize>,
+    /// Samples dropped at each end after filtering (default: 5 · rate / cutoff).
+    #[arg(long, value_name = "SAMPLES")]
+    pub edge: Option<usize>,
+    /// Friction columns added where the model lacks them: a comma-separated subset of viscous, coulomb, offset,
+    /// or none.
+    #[arg(long, value_name = "KINDS", default_value = "viscous,coulomb,offset")]
+    pub friction: String,
+    /// Without --validate: the fraction of the run held out (its end) for the validation error; 0 keeps it all.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.2)]
+    pub holdout: f64,
+    /// Ordinary least squares instead of weighted least squares.
+    #[arg(long)]
+    pub ols: bool,
+    /// With --payload: estimate the friction (viscous, Coulomb, offset of --friction) together with the load.
+    #[arg(long)]
+    pub free_friction: bool,
+}
+
+/// One parameter in the JSON output.
+#[derive(Debug, Clone, Serialize)]
+pub struct ParameterJson {
+    /// Its name.
+    pub name: String,
+    /// The estimate.
+    pub value: f64,
+    /// Its standard deviation.
+    pub std: f64,
+    /// `100 · std / |value|`.
+    pub relative_std_percent: f64,
+}
+
+/// The JSON output.
+#[derive(Debug, Clone, Serialize)]
+pub struct IdentifyJson {
+    /// The robot's name.
+    pub robot: String,
+    /// The estimated parameters.
+    pub parameters: Vec<ParameterJson>,
+    /// Condition number of the column-scaled stacked regressor.
+    pub condition_number: f64,
+    /// RMS torque error per joint on the estimation data.
+    pub rms_error: Vec<f64>,
+    /// `100 ‖τ − τ̂‖/‖τ‖` on the estimation data.
+    pub relative_error_percent: f64,
+    /// The same on the validation data (the held-out part or --validate), if any.
+    pub validation_relative_error_percent: Option<f64>,
+}
+
+/// Runs the command.
+pub fn run(args: &IdentifyArgs, out: &mut impl Write) -> Result<()> {
+    if let Some(path) = &args.plot {
+        crate::plot::check_path(path)?;
+    }
+    models::visit(&args.robot, Identify { args, out })
+}
+
+/// The command, generic over the compiled model.
+struct Identify<'a, W: Write> {
+    args: &'a IdentifyArgs,
+    out: &'a mut W,
+}
+
+impl<W: Write> ModelVisitor for Identify<'_, W> {
+    type Output = ();
+
+    fn visit<M, const N: usize, const B: usize>(self, model: M) -> Result<()>
+    where
+        M: RobotModel<N, B> + Clone + Send + 'static,
+    {
+        run_model(&model, self.args, self.out)
+    }
+}
+
+/// Parses `J=VALUE` entries of option `flag` into (0-based joint, value), checking `1 ≤ J ≤ joints`.
+fn joint_entries(flag: &str, entries: &[String], joints: usize) -> Result<Vec<(usize, String)>> {
+    entries
+        .iter()
+        .map(|entry| {
+            let (j, value) =
+                entry.split_once('=').ok_or_else(|| anyhow!("{flag} {entry}: write JOINT=VALUE, e.g. {flag} 1=…"))?;
+            let j: usize =
+                j.trim().parse().map_err(|_| anyhow!("{flag} {entry}: `{}` is not a joint number", j.trim()))?;
+            if j == 0 || j > joints {
+                bail!("{flag} {entry}: joint {j} does not exist (the robot has {joints} joints, numbered from 1)");
+            }
+            Ok((j - 1, value.trim().to_string()))
+        })
+        .collect()
+}
+
+/// A comma-separated list of `joints` column names for option `flag`.
+fn name_list(flag: &str, text: &str, joints: usize) -> Result<Vec<String>> {
+    let names: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
+    if names.len() != joints || names.iter().any(String::is_empty) {
+        bail!("{flag} {text}: give {joints} comma-separated column names, one per joint");
+    }
+    Ok(names)
+}
+
+/// The columns of the data files for `joints` joints.
+fn columns(args: &IdentifyArgs, joints: usize) -> Result<Columns> {
+    let mut c = Columns::standard(joints);
+    c.time = args.time_column.clone();
+    if let Some(text) = &args.q_columns {
+        c.q = name_list("--q-columns", text, joints)?;
+    }
+    if let Some(text) = &args.tau_columns {
+        c.tau = name_list("--tau-columns", text, joints)?;
+    }
+    for (j, name) in joint_entries("--torque-column", &args.torque_column, joints)? {
+        c.tau[j] = name;
+    }
+    for (j, text) in joint_entries("--gain", &args.gain, joints)? {
+        let gain: f64 = text.parse().map_err(|_| anyhow!("--gain {}={text}: `{text}` is not a number", j + 1))?;
+        if !(gain.is_finite() && gain != 0.0) {
+            bail!("--gain {}={text}: the gain must be a finite nonzero number", j + 1);
+        }
+        c.gains[j] = gain;
+    }
+    c.qd = match (&args.qd_columns, args.no_velocities) {
+        (Some(_), true) => bail!("--qd-columns and --no-velocities contradict each other"),
+        (Some(text), false) => Velocities::Required(name_list("--qd-columns", text, joints)?),
+        (None, true) => Velocities::Ignore,
+        (None, false) => c.qd,
+    };
+    Ok(c)
+}
+
+/// The friction kinds of `--friction`.
+fn friction(text: &str) -> Result<FrictionTerms> {
+    let mut f = FrictionTerms::none();
+    for kind in text.split(',').map(str::trim) {
+        match kind {
+            "viscous" => f.viscous = true,
+            "coulomb" => f.coulomb = true,
+            "offset" => f.offset = true,
+            "none" => {}
+            other => bail!("--friction {text}: `{other}` is not one of viscous, coulomb, offset, none"),
+        }
+    }
+    Ok(f)
+}
+
+/// The preprocessing options.
+fn preprocess(args: &IdentifyArgs) -> Result<Preprocess> {
+    if let Some(c) = args.cutoff
+        && !(c.is_finite() && c > 0.0)
+    {
+        bail!("--cutoff {c}: the cutoff must be a positive number of Hz");
+    }
+    Ok(Preprocess {
+        cutoff: args.cutoff,
+        order: args.filter_order,
+        decimation: args.decimate,
+        edge: args.edge,
+        use_measured_velocity: !args.no_velocities,
+    })
+}
+
+/// The estimation fraction of `--holdout` (None: no hold-out).
+fn estimation_fraction(args: &IdentifyArgs) -> Result<Option<f64>> {
+    let h = args.holdout;
+    if !(0.0..0.9).contains(&h) {
+        bail!("--holdout {h}: the held-out fraction must be at least 0 and below 0.9");
+    }
+    Ok(if h == 0.0 { None } else { Some(1.0 - h) })
+}
+
+/// Reads one data file.
+fn read(path: &Path, columns: &Columns) -> Result<Record> {
+    Record::read_csv(path, columns).with_context(|| format!("cannot read the data {}", path.display()))
+}
+
+/// The identification for one compiled model.
+fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
+    model: &M,
+    args: &IdentifyArgs,
+    out: &mut impl Write,
+) -> Result<()> {
+    let columns = columns(args, N)?;
+    let friction = friction(&args.friction)?;
+    let preprocess = preprocess(args)?;
+    let fraction = estimation_fraction(args)?;
+    let data = read(&args.data, &columns)?;
+    let validation = match &args.validate {
+        Some(path) => Some(read(path, &columns)?),
+        None => None,
+    };
+    let estimate_options = EstimateOptions {
+        weighting: if args.ols { Weighting::Ordinary } else { Weighting::Weighted },
+        ..EstimateOptions::default()
+    };
+    let started = Instant::now();
+    if !args.json {
+        eprintln!(
+            "identifying {}{} from {} …",
+            model.name(),
+            if args.payload { " payload" } else { "" },
+            args.data.display()
+        );
+    }
+    let split = match (&validation, fraction) {
+        (Some(v), _) => format!("validation on {}", v.source),
+        (None, Some(f)) => format!(
+            "estimation on the first {:.0} % of the run, the last {:.0} % held out",
+            100.0 * f,
+            100.0 * (1.0 - f)
+        ),
+        (None, None) => "estimation on the whole run, no validation".into(),
+    };
+    if args.payload {
+        let options = PayloadOptions {
+            preprocess,
+            estimate: EstimateOptions { essential: None, ..estimate_options },
+            free_friction: args.free_friction,
+            friction,
+            estimation_fraction: fraction,
+        };
+        let id = identify_payload(model, &data, validation.as_ref(), &options)
+            .with_context(|| format!("{}: cannot identify a payload of {}", args.data.display(), model.name()))?;
+        if !args.json {
+            eprintln!("done in {:.2} s", started.elapsed().as_secs_f64());
+        }
+        if let Some(path) = &args.plot {
+            let title = format!("{} with the identified payload: measured and predicted torques", model.name());
+            draw(path, &title, model.joint_names().as_slice(), &id.fit, id.validation.as_ref())?;
+            if !args.json {
+                eprintln!("plot written to {}", path.display());
+            }
+        }
+        let e = &id.payload.estimate;
+        if args.json {
+            return write_json(out, model.name(), e, id.validation.as_ref().map(|v| v.relative_error_percent));
+        }
+        writeln!(
+            out,
+            "robot {}: payload on link {} (the description's parameters are taken as known)",
+            model.name(),
+            id.payload.link
+        )?;
+        write_data(out, &data, &id.preprocessing, &split)?;
+        let seen: Vec<&str> =
+            PAYLOAD_PARAMETERS.iter().zip(&id.payload.identifiable).filter(|(_, b)| **b).map(|(n, _)| *n).collect();
+        let unseen: Vec<&str> =
+            PAYLOAD_PARAMETERS.iter().zip(&id.payload.identifiable).filter(|(_, b)| !**b).map(|(n, _)| *n).collect();
+        writeln!(
+            out,
+            "identifiable load parameters (link {} frame, about its origin): {}{}",
+            id.payload.link,
+            seen.join(" "),
+            if unseen.is_empty() { String::new() } else { format!("; not identifiable: {}", unseen.join(" ")) }
+        )?;
+        writeln!(out, "condition number (column-scaled stacked load regressor): {}", g5(e.condition_number))?;
+        writeln!(out)?;
+        write_table(out, e, None)?;
+        for p in id.payload.parameters.iter().filter(|p| !p.absorbs.is_empty()) {
+            let terms: Vec<String> = p.absorbs.iter().map(|(n, c)| format!("{} {n}", g5(*c))).collect();
+            writeln!(out, "  {} is regrouped: it estimates {} + {}", p.name, p.name, terms.join(" + "))?;
+        }
+        writeln!(out)?;
+        match id.payload.mass {
+            Some((m, s)) => writeln!(out, "mass: {} ± {} kg", g5(m), g5(s))?,
+            None => writeln!(out, "mass: not identifiable from these data")?,
+        }
+        match id.payload.com {
+            Some((c, s)) => writeln!(
+                out,
+                "centre of mass (MX, MY, MZ)/M: ({}, {}, {}) ± ({}, {}, {}) m",
+                g5(c[0]),
+                g5(c[1]),
+                g5(c[2]),
+                g5(s[0]),
+                g5(s[1]),
+                g5(s[2])
+            )?,
+            None => writeln!(out, "centre of mass: not identifiable (needs M, MX, MY, MZ)")?,
+        }
+        match id.payload.inertia_com {
+            Some(i) => {
+                writeln!(out, "inertia about the centre of mass (kg m²):")?;
+                for row in i {
+                    writeln!(out, "  [{:>12} {:>12} {:>12}]", g5(row[0]), g5(row[1]), g5(row[2]))?;
+                }
+            }
+            None => writeln!(out, "inertia about the centre of mass: not identifiable (needs all ten parameters)")?,
+        }
+        writeln!(out)?;
+        return write_errors(out, model.joint_names().as_slice(), e, &id.fit, id.validation.as_ref());
+    }
+
+    let options = IdentifyOptions { preprocess, friction, estimate: estimate_options, estimation_fraction: fraction };
+    let id = identify(model, &data, validation.as_ref(), &options)
+        .with_context(|| format!("{}: cannot identify {}", args.data.display(), model.name()))?;
+    let consistency = check_consistency(model, &id.layout, &id.estimate, &ConsistencyOptions::default())
+        .with_context(|| format!("{}: the consistency check failed", model.name()))?;
+    if !args.json {
+        eprintln!("done in {:.2} s", started.elapsed().as_secs_f64());
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("{}: measured and predicted torques", model.name());
+        draw(path, &title, model.joint_names().as_slice(), &id.fit, id.validation.as_ref())?;
+        if !args.json {
+            eprintln!("plot written to {}", path.display());
+        }
+    }
+    let e = &id.estimate;
+    if args.json {
+        return write_json(out, model.name(), e, id.validation.as_ref().map(|v| v.relative_error_percent));
+    }
+    let added: Vec<&str> = id.layout.names[id.layout.base..].iter().map(String::as_str).collect();
+    writeln!(
+        out,
+        "robot {}: {N} joint{}, {B} base parameters{}",
+        model.name(),
+        if N == 1 { "" } else { "s" },
+        if added.is_empty() {
+            String::new()
+        } else {
+            format!(" + {} friction parameters added ({})", added.len(), added.join(" "))
+        }
+    )?;
+    write_data(out, &data, &id.preprocessing, &split)?;
+    writeln!(
+        out,
+        "estimation: {}; condition number (column-scaled stacked regressor): {}",
+        match e.weighting {
+            Weighting::Ordinary => "ordinary least squares",
+            Weighting::Weighted => "weighted least squares (rows of joint j weighted by 1/σ_j)",
+        },
+        g5(e.condition_number)
+    )?;
+    writeln!(out)?;
+    write_table(out, e, e.essential.as_ref().map(|s| s.kept.as_slice()))?;
+    writeln!(out)?;
+    if let Some(s) = &e.essential {
+        let names: Vec<&str> = s.kept.iter().map(|&i| e.names[i].as_str()).collect();
+        writeln!(
+            out,
+            "essential parameters (*): {} of {} (weighted relative error {} % against {} % with all): {}",
+            s.kept.len(),
+            e.names.len(),
+            g5(s.relative_error_percent),
+            g5(s.full_relative_error_percent),
+            names.join(" ")
+        )?;
+    }
+    write_joint_values(
+        out,
+        "residual std per joint (σ̂_j of the weights)",
+        model.joint_names().as_slice(),
+        &e.joint_noise_std,
+    )?;
+    write_errors(out, model.joint_names().as_slice(), e, &id.fit, id.validation.as_ref())?;
+    writeln!(out)?;
+    if consistency.consistent {
+        writeln!(
+            out,
+            "physical consistency: consistent (standard parameters with positive definite pseudo-inertias reproduce \
+             the estimate)"
+        )?;
+    } else {
+        writeln!(out, "physical consistency: NOT consistent; the completion nearest the description's parameters has")?;
+        for v in &consistency.violations {
+            writeln!(out, "  {v}")?;
+        }
+        writeln!(
+            out,
+            "  and no other standard parameters reproduce the estimate with every link realizable. The nearest \
+             consistent estimate (weighted residual up by {} σ²{}) moves:",
+            g5(consistency.increase_in_variances),
+            if consistency.converged { "" } else { ", ADMM stopped at its iteration limit" }
+        )?;
+        for m in consistency.moved.iter().take(15) {
+            writeln!(
+                out,
+                "  {:<8} {:>12} → {:>12}  ({} σ)",
+                m.name,
+                g5(m.estimate),
+                g5(m.consistent),
+                g5(m.change_in_std)
+            )?;
+        }
+        if consistency.moved.len() > 15 {
+            writeln!(out, "  … and {} more", consistency.moved.len() - 15)?;
+        }
+        if let Some(v) = &id.validation {
+            let record = match &validation {
+                Some(r) => r.clone(),
+                None => data.split(fraction.unwrap_or(0.8))?.1,
+            };
+            let prepared = symdyn_ident::idim::prepare::<N>(&record, &options.preprocess)?;
+            let c = validate(model, &id.layout, &consistency.corrected, &prepared);
+            writeln!(
+                out,
+                "  validation relative error with the consistent estimate: {} % (least squares: {} %)",
+                g5(c.relative_error_percent),
+                g5(v.relative_error_percent)
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The data and preprocessing lines of the report.
+fn write_data(out: &mut impl Write, data: &Record, p: &Preprocessing, split: &str) -> Result<()> {
+    let t = &data.time;
+    writeln!(
+        out,
+        "data: {}, {} samples, t = {} … {} s{}",
+        data.source,
+        data.len(),
+        g5(t[0]),
+        g5(t[t.len() - 1]),
+        if p.resampled { format!("; irregular time stamps resampled to {} Hz", g5(p.rate)) } else { String::new() }
+    )?;
+    writeln!(
+        out,
+        "preprocessing: Butterworth order {} at {} Hz forward and backward, {}; {} samples dropped at each end; \
+         decimation by {} → {} samples",
+        p.order,
+        g5(p.cutoff),
+        if p.measured_velocity { "measured velocities" } else { "velocities by central differences" },
+        p.edge,
+        p.decimation,
+        p.samples
+    )?;
+    writeln!(out, "split: {split}")?;
+    Ok(())
+}
+
+/// The parameter table; `essential` marks those kept.
+fn write_table(out: &mut impl Write, e: &Estimate, essential: Option<&[usize]>) -> Result<()> {
+    writeln!(out, "  {:<8} {:>14} {:>12} {:>12}", "param", "value", "std", "rel. std %")?;
+    for (i, name) in e.names.iter().enumerate() {
+        let mark = if essential.is_some_and(|k| k.contains(&i)) { " *" } else { "" };
+        writeln!(
+            out,
+            "  {name:<8} {:>14} {:>12} {:>12}{mark}",
+            g5(e.values[i]),
+            g5(e.std[i]),
+            g5(e.relative_std_percent[i])
+        )?;
+    }
+    Ok(())
+}
+
+/// One value per joint on a line.
+fn write_joint_values(out: &mut impl Write, what: &str, joints: &[&str], values: &[f64]) -> Result<()> {
+    let cells: Vec<String> = joints.iter().zip(values).map(|(j, v)| format!("{j} {}", g5(*v))).collect();
+    writeln!(out, "{what}: {}", cells.join(", "))?;
+    Ok(())
+}
+
+/// The torque errors on the estimation and validation data.
+fn write_errors<const N: usize>(
+    out: &mut impl Write,
+    joints: &[&str],
+    e: &Estimate,
+    fit: &Validation<N>,
+    validation: Option<&Validation<N>>,
+) -> Result<()> {
+    write_joint_values(out, "RMS torque error per joint (estimation)", joints, &e.rms_error)?;
+    writeln!(out, "relative error (estimation): {} %", g5(fit.relative_error_percent))?;
+    match validation {
+        Some(v) => {
+            write_joint_values(out, "RMS torque error per joint (validation)", joints, &v.rms_error)?;
+            writeln!(out, "relative error (validation, {}): {} %", v.source, g5(v.relative_error_percent))?;
+        }
+        None => writeln!(out, "validation: none (--holdout 0 and no --validate)")?,
+    }
+    Ok(())
+}
+
+/// The JSON object.
+fn write_json(out: &mut impl Write, robot: &str, e: &Estimate, validation: Option<f64>) -> Result<()> {
+    let json = IdentifyJson {
+        robot: robot.to_string(),
+        parameters: e
+            .names
+            .iter()
+            .enumerate()
+            .map(|(i, name)| ParameterJson {
+                name: name.clone(),
+                value: e.values[i],
+                std: e.std[i],
+                relative_std_percent: e.relative_std_percent[i],
+            })
+            .collect(),
+        condition_number: e.condition_number,
+        rms_error: e.rms_error.clone(),
+        relative_error_percent: e.relative_error_percent,
+        validation_relative_error_percent: validation,
+    };
+    serde_json::to_writer(&mut *out, &json)?;
+    writeln!(out)?;
+    Ok(())
+}
+
+/// Measured against predicted torque, one row of charts per joint, one column per data set (estimation, then
+/// validation), drawn by the shared plotting module.
+fn draw<const N: usize>(
+    path: &Path,
+    title: &str,
+    joints: &[&str],
+    fit: &Validation<N>,
+    validation: Option<&Validation<N>>,
+) -> Result<()> {
+    let mut sets = vec![("estimation", fit)];
+    if let Some(v) = validation {
+        sets.push(("validation", v));
+    }
+    let mut charts = Vec::with_capacity(N * sets.len());
+    for j in 0..N {
+        for (what, v) in &sets {
+            let joint = joints.get(j).copied().unwrap_or("?");
+            charts.push(Chart {
+                title: format!("{joint} {what}: RMS error {}", g5(v.rms_error[j])),
+                y_label: "torque".into(),
+                lines: vec![
+                    Line { label: "measured".into(), time: &v.time, values: v.measured.iter().map(|m| m[j]).collect() },
+                    Line {
+                        label: "predicted".into(),
+                        time: &v.time,
+                        values: v.predicted.iter().map(|m| m[j]).collect(),
+                    },
+                ],
+                y_range: None,
+            });
+        }
+    }
+    crate::plot::draw_charts(path, title, &charts, sets.len())
+}
