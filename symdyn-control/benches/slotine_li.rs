@@ -1,6 +1,7 @@
 //! One step of the Slotine–Li controller (regressor, torque, masked update, strategy check) on the 6-DOF PUMA 560 and
 //! the SCARA, with the default strategy derived from the parameter graph; the regressor alone for scale; and the step
-//! with the composite term.
+//! with the composite term, gradient and least-squares (its filtered regressor takes seven more regressor
+//! evaluations; the least-squares gain a rank-one update of the `B × B` gain per joint).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::{Puma560, Scara};
@@ -38,7 +39,7 @@ fn bench_robot<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(c: &
     c.bench_function(&format!("slotine_li_regressor_alone_{name}"), |b| {
         b.iter(|| model.slotine_li_regressor(black_box(&measured.q), black_box(&measured.qd), &qrd, &reference.qdd))
     });
-    let mut composite = SlotineLi::new(model, gains, initial)
+    let mut composite = SlotineLi::new(model.clone(), gains, initial)
         .and_then(|c| c.with_composite(CompositeAdaptation { start_after: 0.0, ..CompositeAdaptation::new(0.01, 1.0) }))
         .expect("valid");
     let mut t = 0.0;
@@ -46,6 +47,16 @@ fn bench_robot<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(c: &
         b.iter(|| {
             t += dt;
             composite.step(black_box(t), dt, black_box(&measured), black_box(&reference))
+        })
+    });
+    let settings = CompositeAdaptation { start_after: 0.0, ..CompositeAdaptation::least_squares(0.01, 1e4, 0.01) };
+    let mut least_squares =
+        SlotineLi::new(model.clone(), gains, initial).and_then(|c| c.with_composite(settings)).expect("valid");
+    let mut t = 0.0;
+    c.bench_function(&format!("slotine_li_step_least_squares_{name}"), |b| {
+        b.iter(|| {
+            t += dt;
+            least_squares.step(black_box(t), dt, black_box(&measured), black_box(&reference))
         })
     });
 }

@@ -65,6 +65,18 @@ pub enum ControlError {
         /// What the value must be.
         requirement: &'static str,
     },
+    /// The hold lead is not a fraction of the sampling period in `[0, 1]`.
+    #[error("the hold lead is {value}; it must be a fraction of the sampling period in [0, 1]")]
+    BadHoldLead {
+        /// The offending value.
+        value: f64,
+    },
+    /// The Coulomb smoothing velocity is not positive and finite.
+    #[error("the Coulomb smoothing velocity is {value}; it must be positive and finite")]
+    BadCoulombSmoothing {
+        /// The offending value.
+        value: f64,
+    },
     /// The strategy was made for a model with other base parameters (or joints).
     #[error("the strategy's {what} {index} is {strategy:?} but the model's is {model:?}")]
     StrategyMismatch {

@@ -7,9 +7,10 @@
 //!
 //! The controllers:
 //! - [`SlotineLi`]: the paper's self-tuning adaptive control (eqs. 13–16) with `Γ` per parameter, a discrete update at
-//!   the sampling instants and its continuous-time form, the Lyapunov function, optional bounds and composite
-//!   adaptation, and a [`Strategy`] (groups, phase masks, freezing, resuming, gain changes) read from TOML or derived
-//!   from the parameter graph ([`strategy::influences_from_model`], [`Strategy::default_for`]);
+//!   the sampling instants and its continuous-time form, the Lyapunov function, optional bounds, and a [`Strategy`]
+//!   (groups, phase masks, freezing, resuming, gain changes) read from TOML or derived from the parameter graph
+//!   ([`strategy::influences_from_model`], [`Strategy::default_for`]); beyond the paper, composite adaptation with a
+//!   gradient or a least-squares gain ([`slotine_li::composite`]), a hold lead and Coulomb smoothing;
 //! - [`ComputedTorque`] with fixed estimates, [`PdGravity`], and the decentralized [`Pid`] (PIDF).
 //!
 //! ```
@@ -45,8 +46,8 @@ pub use error::ControlError;
 pub use pd_gravity::PdGravity;
 pub use pid::{Pid, PidGains};
 pub use slotine_li::{
-    AdaptiveState, CompositeAdaptation, ContinuousTime, SlotineLi, SlotineLiGains, balanced_gamma_inverse, lyapunov,
-    nonnegative_physical_bounds,
+    AdaptiveState, CompositeAdaptation, CompositeGain, ContinuousTime, LeastSquaresGain, SlotineLi, SlotineLiGains,
+    balanced_gamma_inverse, lyapunov, nonnegative_physical_bounds,
 };
 pub use strategy::{PhaseMask, Strategy, StrategyError};
 pub use symdyn_model::RobotModel;

@@ -20,24 +20,31 @@
 //!
 //! # Composite adaptation (beyond the paper)
 //!
-//! The tracking-error update loses excitation as the error shrinks. The composite option adds the torque prediction
-//! error: `τ = W(q, q̇, q̈) α` with `W(q, q̇, q̈) = Y(q, q̇, q̇, q̈)`. The measured acceleration is not available, so all
-//! signals go through the same first-order low-pass `F(s) = 1/(1 + T s)`: the positions `q_f`, the velocities `q̇_f`,
-//! the applied torques `τ_f` (the controller's own previous output, held over the sampling period — exact for the
-//! zero-order hold), and the acceleration `q̈_f = s F(s) q̇`, the filtered derivative of the measured velocity (the
-//! increment of `q̇_f` over the period divided by `dt`). Then `W_f = W(q_f, q̇_f, q̈_f)` approximates the filtered
-//! regressor to first order in `T` — the filter of a nonlinear function is taken as the function of the filtered
-//! arguments, an error of order `T²` times the curvature of the motion, avoiding a filtered copy of the whole
-//! regressor — and the update gains
-//!
-//! ```text
-//! Δα̂ = dt · Γ⁻¹ · κ W_fᵀ (τ_f − W_f α̂) / (1 + dt κ Σ_i γ⁻¹_i |W_f,i|²)
-//! ```
-//!
-//! The normalisation keeps the discrete gradient step from overshooting whatever `κ` is (the step's gain on the
-//! prediction error is below 1). The prediction term starts after the filters have settled
-//! ([`CompositeAdaptation::start_after`]) and is masked by the strategy like the tracking term. It is a
+//! The tracking-error update loses excitation as the error shrinks. [`SlotineLi::with_composite`] adds the torque
+//! prediction error of an exactly filtered regressor (no measured acceleration needed), through the fixed rates
+//! `Γ⁻¹` or through a least-squares gain with bounded-gain forgetting: see [`composite`]. The prediction term
+//! starts after [`CompositeAdaptation::start_after`] and is masked by the strategy like the tracking term. It is a
 //! discrete-time feature: [`SlotineLi::continuous_time`] gives the paper's law only.
+//!
+//! # Hold lead (beyond the paper)
+//!
+//! The torque computed at `t_k` is held until `t_{k+1}`: on average it acts half a period late, and the loop
+//! answers with a tracking error that the plain update takes for a parameter error. [`SlotineLi::with_hold_lead`]
+//! evaluates the law — torque and tracking update — at the state predicted a fraction of the period ahead (0.5: the
+//! middle of the hold): the reference by its derivatives, the measured motion with the reference's acceleration
+//! (`e + h ė`, `ė`). The integral `z` still grows with the error at the instant. On the SCARA at 5 ms (its
+//! convergence motion, ideal actuators) with exact estimates held fixed, the largest tracking error falls from
+//! 1.2·10⁻⁴ to 2.4·10⁻⁵ rad; adapting from exact estimates for 30 s, the plain law drifts IA3 by +1.9 kg (of 123)
+//! at the instant and by +0.005 kg with the lead.
+//!
+//! # Coulomb friction (beyond the paper)
+//!
+//! The model's Coulomb term `F_C sign(q̇_r)` switches the whole friction torque at every sign change of `q̇_r`. At
+//! standstill or at slow speed `q̇_r = q̇_d + Λe` changes sign with the encoder's quantization and the loop's own
+//! motion, and an over-estimated `F_C` (5× the true one at the start of the convergence test) makes the loop
+//! chatter with torque steps of `±F̂_C` every sample, saturating the amplifiers. [`SlotineLi::with_coulomb_smoothing`]
+//! replaces `sign(q̇_r)` by `tanh(q̇_r / v)` in the law (torque and tracking update) — the usual friction
+//! compensation with a small transition band.
 //!
 //! # Bounds
 //!
@@ -45,9 +52,14 @@
 //! example: [`nonnegative_physical_bounds`]). With a diagonal `Γ` the clamping is the `Γ`-weighted projection on a
 //! box, which never increases the parameter error when the true values lie inside it.
 
+pub mod composite;
+
+pub use composite::{CompositeAdaptation, CompositeGain, LeastSquaresGain};
+
 use crate::error::{ControlError, check_estimates, check_joint_gains};
 use crate::strategy::{PhaseMask, Strategy, StrategyState};
 use crate::{Controller, Measurement, Phase, Reference, RobotModel};
+use composite::CompositeState;
 
 /// The gains of the Slotine–Li controller, all diagonal.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,36 +95,6 @@ pub struct ContinuousTime<const N: usize, const B: usize> {
     pub estimates_rate: [f64; B],
 }
 
-/// The settings of the composite adaptation (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CompositeAdaptation {
-    /// Time constant `T` (s) of the common low-pass filter.
-    pub filter_time_constant: f64,
-    /// Weight `κ` of the prediction error relative to the tracking error (1/(N·m·s) in the SI units of `Yᵀ s`).
-    pub weight: f64,
-    /// Time (s) after the first step before the prediction term is used (let the filters settle; 5 T is ample).
-    pub start_after: f64,
-}
-
-impl CompositeAdaptation {
-    /// The composite adaptation with filter time constant `t` (s) and weight `weight`, starting after `5 t`.
-    pub fn new(filter_time_constant: f64, weight: f64) -> CompositeAdaptation {
-        CompositeAdaptation { filter_time_constant, weight, start_after: 5.0 * filter_time_constant }
-    }
-}
-
-/// The filter state of the composite adaptation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct CompositeState<const N: usize> {
-    settings: CompositeAdaptation,
-    started: bool,
-    elapsed: f64,
-    q_f: [f64; N],
-    qd_f: [f64; N],
-    tau_f: [f64; N],
-    last_tau: [f64; N],
-}
-
 /// The Slotine–Li adaptive controller on a model `M` with `N` joints and `B` base parameters.
 #[derive(Debug, Clone)]
 pub struct SlotineLi<M: RobotModel<N, B>, const N: usize, const B: usize> {
@@ -123,9 +105,14 @@ pub struct SlotineLi<M: RobotModel<N, B>, const N: usize, const B: usize> {
     lower: [f64; B],
     upper: [f64; B],
     bounded: bool,
-    composite: Option<CompositeState<N>>,
+    composite: Option<Box<CompositeState<N, B>>>,
     strategy: Strategy,
     strategy_state: StrategyState<B>,
+    /// The hold lead as a fraction of the sampling period (0: the law at the instant itself).
+    lead: f64,
+    /// Per joint, the index of its Coulomb parameter `FCj` whose `sign(q̇_r)` the law smooths, and the velocity.
+    coulomb: [Option<usize>; N],
+    coulomb_velocity: f64,
 }
 
 /// Bounds that keep the physically non-negative base parameters non-negative: masses (`M…`, `MR…` followed by a
@@ -213,6 +200,9 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
             composite: None,
             strategy,
             strategy_state,
+            lead: 0.0,
+            coulomb: [None; N],
+            coulomb_velocity: 0.0,
         })
     }
 
@@ -252,32 +242,43 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         Ok(self)
     }
 
-    /// Adds the composite adaptation (see the module docs).
+    /// Adds the composite adaptation (see [`composite`]); the least-squares gain starts at the rates `Γ⁻¹` in
+    /// force.
     pub fn with_composite(mut self, settings: CompositeAdaptation) -> Result<Self, ControlError> {
-        let checks = [
-            (
-                "filter_time_constant",
-                settings.filter_time_constant,
-                settings.filter_time_constant > 0.0,
-                "positive and finite",
-            ),
-            ("weight", settings.weight, settings.weight >= 0.0, "non-negative and finite"),
-            ("start_after", settings.start_after, settings.start_after >= 0.0, "non-negative and finite"),
-        ];
-        for (setting, value, ok, requirement) in checks {
-            if !(ok && value.is_finite()) {
-                return Err(ControlError::BadCompositeSetting { setting, value, requirement });
-            }
+        if let Some((setting, value, requirement)) = settings.first_bad_setting() {
+            return Err(ControlError::BadCompositeSetting { setting, value, requirement });
         }
-        self.composite = Some(CompositeState {
-            settings,
-            started: false,
-            elapsed: 0.0,
-            q_f: [0.0; N],
-            qd_f: [0.0; N],
-            tau_f: [0.0; N],
-            last_tau: [0.0; N],
-        });
+        let names = self.model.base_parameter_names();
+        self.composite = Some(Box::new(CompositeState::new(settings, &self.gains.gamma_inverse, &names)));
+        Ok(self)
+    }
+
+    /// The least-squares gain `P` of the composite adaptation (row `i`, column `k`), `None` without one.
+    pub fn least_squares_gain(&self) -> Option<&[[f64; B]; B]> {
+        self.composite.as_ref().and_then(|c| c.gain_matrix())
+    }
+
+    /// Evaluates the law (torque and tracking update) at `fraction` of the sampling period ahead of the instant
+    /// (see the module docs, "Hold lead"); `fraction` in `[0, 1]`, 0 (the default) for the law at the instant.
+    pub fn with_hold_lead(mut self, fraction: f64) -> Result<Self, ControlError> {
+        if !(0.0..=1.0).contains(&fraction) {
+            return Err(ControlError::BadHoldLead { value: fraction });
+        }
+        self.lead = fraction;
+        Ok(self)
+    }
+
+    /// Smooths the Coulomb friction compensation of the law: the regressor entry `sign(q̇_r,j)` of each joint's
+    /// Coulomb parameter `FCj` becomes `tanh(q̇_r,j / velocity)` (see the module docs, "Coulomb friction");
+    /// `velocity` (rad/s or m/s) positive and finite. The composite prediction keeps the model's `sign(q̇)` of the
+    /// measured velocity.
+    pub fn with_coulomb_smoothing(mut self, velocity: f64) -> Result<Self, ControlError> {
+        if !(velocity.is_finite() && velocity > 0.0) {
+            return Err(ControlError::BadCoulombSmoothing { value: velocity });
+        }
+        let names = self.model.base_parameter_names();
+        self.coulomb = std::array::from_fn(|j| names.iter().position(|n| *n == format!("FC{}", j + 1)));
+        self.coulomb_velocity = velocity;
         Ok(self)
     }
 
@@ -325,8 +326,9 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         self.strategy_state.advance(&self.strategy, t, &mut self.state.estimates, &self.initial, &mut self.gains)
     }
 
-    /// The continuous-time law at controller state `state`: torque, `dz/dt` and `dα̂/dt`, with the gains and the
-    /// strategy masks in force (the composite term and the bounds are not part of it).
+    /// The continuous-time law at controller state `state`: torque, `dz/dt` and `dα̂/dt`, with the gains, the
+    /// strategy masks and the Coulomb smoothing in force (the composite term, the hold lead and the bounds are
+    /// discrete-time features, not part of it).
     pub fn continuous_time(
         &self,
         state: &AdaptiveState<N, B>,
@@ -334,7 +336,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         reference: &Reference<N>,
     ) -> ContinuousTime<N, B> {
         let signals = Signals::new(&self.gains, state, measured, reference);
-        let y = self.model.slotine_li_regressor(&measured.q, &measured.qd, &signals.qrd, &signals.qrdd);
+        let y = self.law_regressor(&measured.q, &measured.qd, &signals.qrd, &signals.qrdd);
         let tau = self.torque(&y, &state.estimates, &signals);
         let mask = self.adaptation_mask(reference.phase);
         let mut estimates_rate = [0.0; B];
@@ -360,6 +362,18 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         lyapunov(&self.model, &self.gains, state, measured, reference, truth)
     }
 
+    /// The law's regressor `Y(q, q̇, q̇_r, q̈_r)`, with the Coulomb entries smoothed when asked for.
+    #[inline]
+    fn law_regressor(&self, q: &[f64; N], qd: &[f64; N], qrd: &[f64; N], qrdd: &[f64; N]) -> [[f64; B]; N] {
+        let mut y = self.model.slotine_li_regressor(q, qd, qrd, qrdd);
+        for (j, p) in self.coulomb.iter().enumerate() {
+            if let Some(p) = *p {
+                y[j][p] = (qrd[j] / self.coulomb_velocity).tanh();
+            }
+        }
+        y
+    }
+
     /// `τ = Y α̂ + K_P (q_r − q) + K_D s`.
     #[inline]
     fn torque(&self, y: &[[f64; B]; N], estimates: &[f64; B], signals: &Signals<N>) -> [f64; N] {
@@ -372,49 +386,6 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
             }
         }
         tau
-    }
-
-    /// The composite prediction-error increment (per unit `dt`, before `Γ⁻¹` and the mask), added into `gradient`.
-    fn composite_gradient(&mut self, dt: f64, measured: &Measurement<N>, gradient: &mut [f64; B]) {
-        let Some(c) = self.composite.as_mut() else { return };
-        let t_f = c.settings.filter_time_constant;
-        if !c.started {
-            c.started = true;
-            c.elapsed = 0.0;
-            c.q_f = measured.q;
-            c.qd_f = measured.qd;
-            c.tau_f = c.last_tau;
-            return;
-        }
-        let a = 1.0 - (-dt / t_f).exp();
-        let mut qdd_f = [0.0; N];
-        for j in 0..N {
-            c.q_f[j] += a * (measured.q[j] - c.q_f[j]);
-            let increment = a * (measured.qd[j] - c.qd_f[j]);
-            c.qd_f[j] += increment;
-            qdd_f[j] = increment / dt;
-            c.tau_f[j] += a * (c.last_tau[j] - c.tau_f[j]);
-        }
-        c.elapsed += dt;
-        if c.elapsed < c.settings.start_after || c.settings.weight == 0.0 {
-            return;
-        }
-        let w = self.model.slotine_li_regressor(&c.q_f, &c.qd_f, &c.qd_f, &qdd_f);
-        let kappa = c.settings.weight;
-        let mut norm = 0.0;
-        for row in &w {
-            for (wji, g) in row.iter().zip(&self.gains.gamma_inverse) {
-                norm += g * wji * wji;
-            }
-        }
-        let scale = kappa / (1.0 + dt * kappa * norm);
-        for (j, row) in w.iter().enumerate() {
-            let predicted: f64 = row.iter().zip(&self.state.estimates).map(|(a, b)| a * b).sum();
-            let error = scale * (c.tau_f[j] - predicted);
-            for (g, wji) in gradient.iter_mut().zip(row) {
-                *g += wji * error;
-            }
-        }
     }
 }
 
@@ -473,6 +444,27 @@ pub fn lyapunov<M: RobotModel<N, B>, const N: usize, const B: usize>(
     v
 }
 
+/// The measurement and the reference `h` seconds ahead, to second order: the reference by its derivatives, the
+/// measured motion with the reference's acceleration (so that the error moves on by `h ė`).
+fn extrapolate<const N: usize>(
+    measured: &Measurement<N>,
+    reference: &Reference<N>,
+    h: f64,
+) -> (Measurement<N>, Reference<N>) {
+    let half = 0.5 * h * h;
+    let r = Reference {
+        q: std::array::from_fn(|j| reference.q[j] + h * reference.qd[j] + half * reference.qdd[j]),
+        qd: std::array::from_fn(|j| reference.qd[j] + h * reference.qdd[j]),
+        qdd: reference.qdd,
+        phase: reference.phase,
+    };
+    let m = Measurement {
+        q: std::array::from_fn(|j| measured.q[j] + h * measured.qd[j] + half * reference.qdd[j]),
+        qd: std::array::from_fn(|j| measured.qd[j] + h * reference.qdd[j]),
+    };
+    (m, r)
+}
+
 fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Result<(), ControlError> {
     let n = strategy.len().max(model.len());
     for index in 0..n {
@@ -492,8 +484,17 @@ fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Res
 impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for SlotineLi<M, N, B> {
     fn step(&mut self, t: f64, dt: f64, measured: &Measurement<N>, reference: &Reference<N>) -> [f64; N] {
         self.advance_strategy(t);
-        let signals = Signals::new(&self.gains, &self.state, measured, reference);
-        let y = self.model.slotine_li_regressor(&measured.q, &measured.qd, &signals.qrd, &signals.qrdd);
+        let (ahead, reference_ahead);
+        let (law_measured, law_reference) = if self.lead > 0.0 && dt > 0.0 && dt.is_finite() {
+            (ahead, reference_ahead) = extrapolate(measured, reference, self.lead * dt);
+            (&ahead, &reference_ahead)
+        } else {
+            (measured, reference)
+        };
+        let mut signals = Signals::new(&self.gains, &self.state, law_measured, law_reference);
+        // The integral grows with the error at the instant.
+        signals.e = std::array::from_fn(|j| reference.q[j] - measured.q[j]);
+        let y = self.law_regressor(&law_measured.q, &law_measured.qd, &signals.qrd, &signals.qrdd);
         let tau = self.torque(&y, &self.state.estimates, &signals);
         if dt > 0.0 && dt.is_finite() {
             let mut gradient = [0.0; B];
@@ -503,12 +504,19 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for Slot
                     *g += yji * sj;
                 }
             }
-            self.composite_gradient(dt, measured, &mut gradient);
             let masks = self.strategy_state.masks();
             let phase = PhaseMask::of(reference.phase);
-            for i in 0..B {
-                if masks[i].union(phase) == masks[i] {
-                    self.state.estimates[i] += dt * self.gains.gamma_inverse[i] * gradient[i];
+            let active: [bool; B] = std::array::from_fn(|i| masks[i].union(phase) == masks[i]);
+            match self.composite.as_deref_mut() {
+                None => {
+                    for i in 0..B {
+                        if active[i] {
+                            self.state.estimates[i] += dt * self.gains.gamma_inverse[i] * gradient[i];
+                        }
+                    }
+                }
+                Some(c) => {
+                    c.update(&self.model, &self.gains, dt, measured, &mut self.state.estimates, &gradient, &active)
                 }
             }
             if self.bounded {

@@ -23,7 +23,8 @@
 //! τ command ─► i* = τ/(ν c₂) ─► D/A (quantize, saturate) ─► current limit ─► PI current loop ─► amplifier (±U) ─► motor
 //! ```
 //!
-//! The PI loop is analog: `u = sat_U(K_P e + x)`, `ẋ = K_I e` with `e = i* − i`. Its integrator is an op-amp whose
+//! The PI loop is analog: `u = sat_U(K_P e + x + K_E q̇)`, `ẋ = K_I e` with `e = i* − i` and an optional back-emf
+//! feed-forward `K_E` ([`CurrentLoop::back_emf_feedforward`], 0 by default). Its integrator is an op-amp whose
 //! output cannot pass the rails, so `x` stops integrating outward once `|x| ≥ U` (this is also the loop's
 //! anti-windup). The current limit clamps the set point after the D/A converter, as a drive's current-limit stage
 //! does.
@@ -157,6 +158,18 @@ pub struct CurrentLoop {
     pub ki: f64,
     /// Amplifier (and op-amp) output limit `U` (V): the motor voltage stays within `±U`.
     pub voltage_limit: f64,
+    /// Back-emf feed-forward `K_E` (V per joint rad/s or m/s): `K_E q̇` is added to the PI output before the
+    /// amplifier limit; `c₁ ν` cancels the back-emf ([`Drive::with_back_emf_feedforward`]), 0 (the default, as in the
+    /// paper's drives) adds nothing. Without it the integrator has to follow the back-emf, so the current lags the
+    /// set point by `c₁ ν q̈ / K_I` whenever the joint accelerates: the drive delivers `ν² c₁ c₂ / K_I · q̈` less
+    /// torque than commanded, an apparent extra armature inertia that an identification from commanded torques
+    /// takes for part of the robot.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub back_emf_feedforward: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl CurrentLoop {
@@ -164,13 +177,21 @@ impl CurrentLoop {
     /// electrical pole, so that (back-emf aside) `i/i* = ω_c/(s + ω_c)` with `ω_c = K_P/L`.
     pub fn designed_for(motor: &DcMotor, bandwidth: f64, voltage_limit: f64) -> Self {
         let kp = bandwidth * motor.inductance;
-        Self { kp, ki: kp * motor.resistance / motor.inductance, voltage_limit }
+        Self { kp, ki: kp * motor.resistance / motor.inductance, voltage_limit, back_emf_feedforward: 0.0 }
     }
 
-    /// The amplifier voltage and whether it saturates, for current error `e` and integrator state `x`.
+    /// The amplifier voltage and whether it saturates, for current error `e` and integrator state `x`, without
+    /// the back-emf feed-forward (or at rest).
     #[inline]
     pub fn output(&self, error: f64, integrator: f64) -> (f64, bool) {
-        let v = self.kp * error + integrator;
+        self.voltage(error, integrator, 0.0)
+    }
+
+    /// The amplifier voltage and whether it saturates, for current error `e`, integrator state `x` and joint
+    /// velocity `q̇`: `sat_U(K_P e + x + K_E q̇)`.
+    #[inline]
+    pub fn voltage(&self, error: f64, integrator: f64, joint_velocity: f64) -> (f64, bool) {
+        let v = self.kp * error + integrator + self.back_emf_feedforward * joint_velocity;
         if v > self.voltage_limit {
             (self.voltage_limit, true)
         } else if v < -self.voltage_limit {
@@ -395,6 +416,13 @@ impl Drive {
     /// [`CurrentLoop::designed_for`] with the back-emf neglected.
     pub fn current_loop_bandwidth(&self) -> f64 {
         self.current_loop.kp / self.motor.inductance
+    }
+
+    /// The drive with full back-emf feed-forward in its current loop, `K_E = c₁ ν` (see
+    /// [`CurrentLoop::back_emf_feedforward`]).
+    pub fn with_back_emf_feedforward(mut self) -> Drive {
+        self.current_loop.back_emf_feedforward = self.motor.back_emf_constant * self.gear;
+        self
     }
 
     /// The largest joint torque the drive delivers: the current limit times `|ν c₂|`.

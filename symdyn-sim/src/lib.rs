@@ -8,6 +8,8 @@
 //! - [`simulation`]: the plant and the sampled-data loop ([`Simulation`]), divergence detection.
 //! - [`log`]: every signal per sample, summaries, CSV.
 //! - [`trajectory`]: quintic and trapezoidal segments, motion cycles with phase labels, Fourier excitation.
+//! - [`convergence`]: the paper's convergence test of the Slotine–Li controller (Tables 1 and 2) from `scale` ×
+//!   the true parameters, with its tuned defaults, the multistep procedure and payload identification.
 //!
 //! The SCARA under PD + gravity control with sized drives (from `tests/sampled_loop.rs`):
 //!
@@ -44,6 +46,7 @@
 //! assert_eq!(log.saturated_samples(), 0);
 //! ```
 
+pub mod convergence;
 pub mod drive;
 pub mod integrate;
 pub mod log;

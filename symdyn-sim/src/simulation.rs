@@ -21,7 +21,7 @@
 //!
 //! ```text
 //! q̈ = forward_dynamics(q, q̇, ν c₂ i − F_C(q̇), β_plant)
-//! L di/dt = sat_U(K_P (i* − i) + x) − R i − c₁ ν q̇
+//! L di/dt = sat_U(K_P (i* − i) + x + K_E q̇) − R i − c₁ ν q̇      (K_E: optional back-emf feed-forward)
 //! ẋ = K_I (i* − i)   (held at a rail ±U while pushing outward)
 //! ṡ = (q − s)/T_sensor   (s ≡ q without a sensor lag)
 //! ```
@@ -304,7 +304,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Plant<'_, M, N, B> {
             for (j, d) in drives.iter().enumerate() {
                 let (i, x) = (y[2][j], y[3][j]);
                 let e = held.set_point[j] - i;
-                let (u, _) = d.current_loop.output(e, x);
+                let (u, _) = d.current_loop.voltage(e, x, qd[j]);
                 dx[j] = d.current_loop.integrator_rate(e, x);
                 let e = &self.electrical[j];
                 di[j] = (u - d.motor.resistance * i - e.emf_per_velocity * qd[j]) * e.inverse_inductance;
@@ -627,7 +627,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 for j in 0..N {
                     let (sp, dac, limited) = d[j].set_point(d[j].current_command(torque[j]));
                     set_point[j] = sp;
-                    let (u, amp) = d[j].current_loop.output(sp - y[2][j], y[3][j]);
+                    let (u, amp) = d[j].current_loop.voltage(sp - y[2][j], y[3][j], y[1][j]);
                     voltage[j] = u;
                     saturation[j] =
                         Saturation { dac, amplifier: amp, current: limited || y[2][j].abs() > d[j].current_limit };
@@ -662,7 +662,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                     check_state(t, s, &velocity_bound, &current_bound, &position_bound)?;
                     if let Some(d) = drives {
                         for j in 0..N {
-                            let (_, amp) = d[j].current_loop.output(set_point[j] - s[2][j], s[3][j]);
+                            let (_, amp) = d[j].current_loop.voltage(set_point[j] - s[2][j], s[3][j], s[1][j]);
                             flags[j].amplifier |= amp;
                             flags[j].current |= s[2][j].abs() > d[j].current_limit;
                         }

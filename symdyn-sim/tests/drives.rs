@@ -214,3 +214,36 @@ fn dac_quantization_and_saturation_are_counted() {
         }
     }
 }
+
+/// Under a constant torque command the joint accelerates at a constant rate and the back-emf ramps: the plain PI
+/// loop's integrator has to follow the ramp, so the current lags its set point by `c₁ ν a / K_I` — torque that the
+/// drive does not deliver, in proportion to the acceleration. With back-emf feed-forward the lag is gone.
+#[test]
+fn back_emf_feedforward_removes_the_current_lag_under_acceleration() {
+    let mass = 95.0;
+    let drive = Drive::sized_for(200.0, 0.2, 1500.0).expect("sizable");
+    let torque = 100.0;
+    let a = torque / mass;
+    let lag_of = |drive: Drive| {
+        let sim = Simulation::new(Emps, [mass, 0.0, 0.0, 0.0], Actuation::Drives(Drives { joints: [drive] }), 1e-3)
+            .expect("valid plant");
+        let mut c = Scripted { torque: |_k: usize| [torque], calls: Vec::new() };
+        let log = sim.run(&mut c, &Hold, 0.1).expect("runs");
+        let last = log.samples.last().expect("samples");
+        assert_close(last.qd[0], a * last.t, 0.02 * a * last.t, "the carriage accelerates at τ/M");
+        last.current_set_point[0] - last.current[0]
+    };
+    let want = drive.motor.back_emf_constant * drive.gear * a / drive.current_loop.ki;
+    let plain = lag_of(drive);
+    assert_close(plain, want, 0.05 * want, "plain PI loop: current lag c₁ν a/K_I");
+    let compensated = drive.with_back_emf_feedforward();
+    assert_eq!(compensated.current_loop.back_emf_feedforward, drive.motor.back_emf_constant * drive.gear);
+    let fed = lag_of(compensated);
+    assert!(fed.abs() <= 0.01 * want, "with feed-forward: lag {fed}, plain {plain}");
+    // The file format keeps the feed-forward, and leaves it out where it is 0.
+    let text = Drives { joints: [compensated] }.to_toml_string();
+    assert!(text.contains("back_emf_feedforward"), "{text}");
+    let back: Drives<1> = Drives::from_toml_str(&text, "drive.toml").expect("reads back");
+    assert_eq!(back.joints[0], compensated);
+    assert!(!Drives { joints: [drive] }.to_toml_string().contains("back_emf_feedforward"));
+}

@@ -1,6 +1,7 @@
 //! The `symdyn` command: robot descriptions in, symbolic dynamic models out.
 
 mod args;
+mod converge;
 mod d2c;
 mod eval;
 mod generate;
@@ -51,6 +52,9 @@ enum Command {
     /// Identify a robot's base parameters and friction from a measured run (IDIM, weighted least squares), or with
     /// --payload a load on its last link; validation, physical consistency and a torque plot.
     Identify(identify::IdentifyArgs),
+    /// The paper's convergence test of the self-tuning adaptive controller: a simulated run from scaled-up initial
+    /// estimates, the table of real against estimated base parameters, tracking errors, saturation, figures.
+    Converge(converge::ConvergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +72,7 @@ fn main() -> ExitCode {
         Command::Ident(args) => ident::run(args, &mut out),
         Command::D2c(args) => d2c::run(args, &mut out),
         Command::Identify(args) => identify::run(args, &mut out),
+        Command::Converge(args) => converge::run(args, &mut out),
     }
     .and_then(|()| out.flush().map_err(anyhow::Error::from));
     match result {

@@ -1,0 +1,721 @@
+//! The paper's convergence test of the self-tuning adaptive controller, as a library: the plant with the true base
+//! parameters (drives, current loops, D/A converters, encoders), Slotine–Li control whose estimates start at
+//! `scale` × the true ones, a tuning strategy, and a report of the estimates reached. [`multistep`] and
+//! [`payload`] carry out the paper's procedure for larger robots and for an unknown load.
+//!
+//! A short run (from `tests/convergence.rs`; `tests/release_convergence.rs` runs the full 60 s):
+//!
+//! ```
+//! use generated::Scara;
+//! use symdyn_control::RobotModel;
+//! use symdyn_sim::Drive;
+//! use symdyn_sim::convergence::{self, ConvergenceConfig};
+//!
+//! let gear = Scara.velocity_limits().map(Drive::default_gear);
+//! let mut config = ConvergenceConfig::defaults(&Scara, 0.005, gear);
+//! config.duration = 2.0;
+//! let report = convergence::run(Scara, &config, &mut |_| {}).expect("runs");
+//! assert_eq!(report.parameters.len(), 15);
+//! assert_eq!(report.parameters[4].name, "MR3");
+//! assert_eq!(report.saturated_samples, 0);
+//! assert_eq!(report.simulated_seconds, 2.0);
+//! ```
+//!
+//! # What [`run`] does
+//!
+//! 1. **Motion** ([`motion`]): by default a seeded random Fourier series per joint (5 harmonics of 0.1 Hz, every
+//!    joint, every phase; scaled so that each joint uses 80 % of its tightest limit — position range around the
+//!    centre, velocity limit, and an acceleration limit of 2/s × the velocity limit, since the models carry none),
+//!    faded in from the centre of the range over its first period (`q = c + w(t)(f(t) − c)`, `w = 1 − (1 − t/T)³`:
+//!    the excursion grows from the first instant, so that no joint creeps at the start), and one period longer than
+//!    the run so that the reference never stops at the last instant. Or ([`MotionKind::Cycle`]) a composite cycle
+//!    like the paper's, phases labelled.
+//! 2. **Drives** ([`size_drives`]): each joint's drive by the sizing rule ([`crate::Drive::sized_for`]) for the
+//!    larger of its peak torques along the motion with the true parameters and with the initial estimates
+//!    (× [`ConvergenceConfig::drive_margin`], 1 by default), so that the rule's current limit gives 1.5 × the
+//!    torque that 5× estimates ask for (and the D/A range 1.25 × more); with 5× estimates the drives are sized for
+//!    7.5 × the true peak torques. Their PI current loops get back-emf feed-forward (see below).
+//! 3. **Plant**: [`Simulation`] with the true base parameters — drives, current loops, 12-bit D/A converters,
+//!    4096-count encoders, smoothed Coulomb friction — kept apart from the controller's estimates.
+//! 4. **Controller**: [`SlotineLi`] with initial estimates `scale` × the true ones, the strategy (given, or the
+//!    default from the parameter graph, [`Strategy::default_for`]), and the options below.
+//! 5. **Report**: the paper's table (real, estimated, `100·real/estimated`), the judged errors, the largest
+//!    tracking error per joint, the saturated samples, and the log.
+//!
+//! # The defaults ([`ConvergenceConfig::defaults`]) and what each one is for
+//!
+//! Measured on the SCARA (`T_s` = 5 ms) and the 3-DOF PUMA 560 (1 ms) from 5× estimates, 60 s simulated, worst
+//! judged error over all base parameters (see below) — each line adds one item to the previous one:
+//!
+//! | controller | SCARA | PUMA 3-DOF |
+//! |---|---|---|
+//! | the paper's law `dα̂/dt = Γ⁻¹ Yᵀ s`, balanced `Γ⁻¹` at 3/s, the Fourier motion | 15.9 | 27 (1 saturated sample) |
+//! | + composite adaptation, least-squares gain, `κ` = 1 | 9.5 | 1.9 |
+//! | `κ` = 10⁴ | 0.046 | 0.037 |
+//! | + back-emf feed-forward in the drives | 0.020 | 0.015 |
+//! | + hold lead ½ | 0.018 | 0.014 |
+//! | + Coulomb deadband of the prediction, smoothing 0.005 rad/s of the law (the defaults) | 0.018 | 0.0075 |
+//!
+//! The paper's law on the paper's kind of motion (the cycle, 300 s) ends with the SCARA's significant parameters up
+//! to 19 % off (FV3, IA3, MXR2; the paper's Table 1: accuracy down to 31 %, P4) and the PUMA's Coulomb terms
+//! chattering at every dwell (2342 samples with the amplifier saturated; the paper's PUMA model had no Coulomb
+//! friction).
+//!
+//! - **Composite adaptation with a least-squares gain** ([`CompositeAdaptation::least_squares`], beyond the paper):
+//!   the torque prediction error of the exactly filtered regressor (filter `T` = 10 `T_s`) through a gain matrix
+//!   that falls with the information gathered, so that every parameter converges at the rate its excitation
+//!   allows instead of the square of it. Weight `κ` = 10⁴ (`R = κ/K_D`): the tracking term `Yᵀ s` is biased by
+//!   everything that makes `s` nonzero besides parameter errors — the hold, the drives, quantisation; a tracking
+//!   error `ė` alone pushes the inertia estimates up through the `Λ ė` part of `q̈_r` — and its pull on the estimate
+//!   falls as `1/κ` against the unbiased prediction term. No forgetting (the runs are short).
+//! - **Back-emf feed-forward** in the drives' current loops ([`crate::Drive::with_back_emf_feedforward`]): without
+//!   it the plain PI loop lags the set point by `c₁ ν q̈ / K_I` whenever the joint accelerates, and the drive
+//!   delivers `ν² c₁ c₂ / K_I · q̈` less torque than commanded: an apparent extra armature that the identification
+//!   takes for the robot's (without it IA2, IA3, IA4 of the SCARA end +4.6, +2.5, +3.5 %, IA3 of the PUMA +3.7 %;
+//!   with it 0.5, 0.4, 0.5 % and 0.7 %).
+//! - **Hold lead ½** ([`SlotineLi::with_hold_lead`]): the law at the middle of the hold interval, which removes the
+//!   half-period lag of the zero-order hold (SCARA at 5 ms: tracking error over the last tenth of the run ÷1.5 to
+//!   ÷3).
+//! - **Coulomb friction**: the prediction leaves out a joint's row while it sticks and `5 T` after
+//!   ([`CompositeAdaptation::coulomb_deadband`], 0.01 rad/s), where the model's `F_C sign(q̇)` is not the plant's
+//!   friction; the law uses `tanh(q̇_r / 0.005)` instead of `sign(q̇_r)` ([`SlotineLi::with_coulomb_smoothing`]),
+//!   which keeps a 5× Coulomb estimate from chattering at slow speed.
+//! - **Gains** from the nominal model, what a designer knows before identification: `K_D,j = 0.2 H̄_jj / T_s`,
+//!   `Λ = min(0.1/T_s, 30/s)`, `K_P = 0`, `Γ⁻¹` balanced at 3/s ([`balanced_gamma_inverse`]; with the
+//!   least-squares gain it is the initial gain and the scale of the gain bound).
+//! - **The fade-in** keeps the 5× estimates from meeting the motion's full accelerations at the first instant:
+//!   the SCARA's largest tracking error is 6 mrad (43 mrad on joint 4 without it).
+//! - **The strategy**: the default from the parameter graph. On the Fourier motion its phase masks are all open
+//!   (every instant accelerates), and its finishing stages (each link's gain × 0.25 from mid-run, last link first)
+//!   hardly matter once the gain is least-squares: worst judged error 0.018 against 0.017 for tuning everything
+//!   throughout (SCARA), 0.0075 against 0.0075 (PUMA).
+//!
+//! [`ConvergenceConfig::paper_law`] switches the beyond-the-paper items off, for comparisons.
+//!
+//! # The judged error
+//!
+//! The paper's accuracy `100·real/estimated` says nothing where the true value is 0 (SCARA's MX4, MY4) and
+//! exaggerates a tiny one (its ZZ4 = 0.004 carries 0.05 % of joint 4's torque). A parameter is therefore judged
+//! by the torque it carries along the run's motion: with `c_ji = rms(Y_ji)` (the regressor column on the reference
+//! with the true parameters, every 10 ms) and `T_j = rms(τ_j)`,
+//!
+//! ```text
+//! share_i = max_j |α_i| c_ji / T_j          error share_i = max_j |α̂_i − α_i| c_ji / T_j
+//! judged_i = |α̂_i − α_i| / |α_i|            where share_i ≥ 1 % (SIGNIFICANT_TORQUE_SHARE)
+//! judged_i = error share_i / 1 %            elsewhere
+//! ```
+//!
+//! so `judged_i ≤ 5 %` means: within 5 % of the true value where the parameter carries at least 1 % of some
+//! joint's torque, and otherwise an error that carries no more torque than a 5 % error of such a parameter would
+//! (0.05 % of the joint's RMS torque). A parameter that acts on no joint has share 0 and is judged 0.
+
+mod linear;
+pub mod multistep;
+pub mod payload;
+
+pub use multistep::{LockMap, MultistepReport, run_multistep};
+pub use payload::{LoadRow, Payload, PayloadReport, run_payload};
+
+use symdyn_control::strategy::influences_from_model;
+use symdyn_control::{
+    CompositeAdaptation, ControlError, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy, StrategyError,
+    Trajectory, balanced_gamma_inverse,
+};
+
+use crate::drive::{DriveError, Drives};
+use crate::log::Log;
+use crate::simulation::{Actuation, SimError, Simulation, VelocityMeasurement};
+use crate::trajectory::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
+
+/// Which reference motion the test runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionKind {
+    /// A seeded random finite Fourier series per joint within the joint limits (persistently exciting), faded in
+    /// from the centre; every instant is labelled [`symdyn_control::Phase::Acceleration`].
+    Fourier,
+    /// A composite motion cycle like the paper's: each joint alone out and back, from the last joint to the first,
+    /// then all together, on trapezoidal profiles with dwells; labelled acceleration / constant velocity /
+    /// standstill.
+    Cycle,
+}
+
+/// The reference motion's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionSettings<const N: usize> {
+    /// Fourier series or motion cycle.
+    pub kind: MotionKind,
+    /// The motion's centre per joint (rad or m): the middle of the position limits by default.
+    pub centre: [f64; N],
+    /// The share of the limits the motion uses (0…1]: the excursion from the centre to either position limit, the
+    /// velocity limit and the acceleration limit.
+    pub fraction: f64,
+    /// Acceleration limits per joint (rad/s² or m/s²); the models carry none.
+    pub acceleration: [f64; N],
+    /// Fourier: base frequency (Hz).
+    pub base_frequency: f64,
+    /// Fourier: harmonics per joint.
+    pub harmonics: usize,
+    /// Cycle: dwell after each move (s).
+    pub dwell: f64,
+    /// Seed of the Fourier coefficients.
+    pub seed: u64,
+}
+
+/// The settings of a convergence run; [`ConvergenceConfig::defaults`] gives the tuned ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvergenceConfig<const N: usize, const B: usize> {
+    /// The controller's sampling period `T_s` (s).
+    pub sample_period: f64,
+    /// Initial estimates = `scale` × the true base parameters (the paper: 5), unless `initial_estimates` is given.
+    pub scale: f64,
+    /// Simulated seconds.
+    pub duration: f64,
+    /// The tuning strategy; `None`: the default derived from the parameter graph ([`Strategy::default_for`]).
+    pub strategy: Option<Strategy>,
+    /// Gear ratios of the drives (from the description, or [`crate::Drive::default_gear`]).
+    pub gear: [f64; N],
+    /// `Λ`, `K_P`, `K_D`, `Γ⁻¹` (see [`ConvergenceConfig::defaults`] for the rule; [`ConvergenceConfig::balance_rates`]
+    /// recomputes `Γ⁻¹` after a change of `K_D`).
+    pub gains: SlotineLiGains<N, B>,
+    /// The composite adaptation (beyond the paper); `None`: the paper's law, `dα̂/dt = Γ⁻¹ Yᵀ s`.
+    pub composite: Option<CompositeAdaptation>,
+    /// The controller's hold lead as a fraction of the period ([`SlotineLi::with_hold_lead`], beyond the paper); 0:
+    /// the paper's law at the instant.
+    pub hold_lead: f64,
+    /// The controller's Coulomb smoothing velocity ([`SlotineLi::with_coulomb_smoothing`]); `None`: `sign(q̇_r)`.
+    pub coulomb_smoothing: Option<f64>,
+    /// The reference motion.
+    pub motion: MotionSettings<N>,
+    /// Each drive is sized for `drive_margin` × the larger of its peak torques along the motion with the true
+    /// parameters and with the initial estimates; the sizing rule's own margin (×1.5) applies on top.
+    pub drive_margin: f64,
+    /// Give the sized drives back-emf feed-forward in their current loops
+    /// ([`crate::Drive::with_back_emf_feedforward`]); `false`: the paper's plain PI loops.
+    pub back_emf_feedforward: bool,
+    /// Drive the joints with the commanded torques directly (no motors, converters or encoders) instead.
+    pub ideal_actuators: bool,
+    /// How the controller's velocity is measured.
+    pub velocity: VelocityMeasurement,
+    /// The plant's true base parameters; `None`: the model's nominal ones.
+    pub true_parameters: Option<[f64; B]>,
+    /// The controller's initial estimates; `None`: `scale` × the true parameters.
+    pub initial_estimates: Option<[f64; B]>,
+    /// Seed of the parameter graph's random states (the default strategy).
+    pub seed: u64,
+}
+
+/// A configuration that cannot run, naming the setting.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConvergenceError {
+    /// A setting is out of range.
+    #[error("convergence setting {setting} is {value}; it must be {requirement}")]
+    BadSetting {
+        /// The setting, e.g. `scale` or `motion.fraction`.
+        setting: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// The reference motion cannot be built within the joint limits.
+    #[error("the reference motion: {0}")]
+    Trajectory(#[from] TrajectoryError),
+    /// The drives cannot be sized.
+    #[error("sizing the drives: {0}")]
+    Drive(#[from] DriveError),
+    /// The controller's settings do not fit the model.
+    #[error("the controller: {0}")]
+    Control(#[from] ControlError),
+    /// The default strategy cannot be derived.
+    #[error("the default strategy: {0}")]
+    Strategy(#[from] StrategyError),
+    /// The simulation failed (diverged, or a bad setting).
+    #[error("the simulation: {0}")]
+    Sim(#[from] SimError),
+}
+
+/// One row of the paper-style table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterRow {
+    /// The base parameter's name.
+    pub name: &'static str,
+    /// The true value (the plant's).
+    pub real: f64,
+    /// The estimate at the end of the run.
+    pub estimated: f64,
+    /// `100 · real / estimated` as in the paper's tables; `None` where either is 0.
+    pub accuracy_percent: Option<f64>,
+    /// `|estimated − real| / |real|`; `None` where the true value is 0.
+    pub relative_error: Option<f64>,
+    /// The largest share of a joint's RMS torque the parameter carries along the motion,
+    /// `max_j |real| · rms(Y_ji) / rms(τ_j)`.
+    pub torque_share: f64,
+    /// The same share for the estimate's error, `max_j |estimated − real| · rms(Y_ji) / rms(τ_j)`.
+    pub error_torque_share: f64,
+    /// The judged error (see the module docs): `|estimated − real| / |real|` for a parameter that carries at least
+    /// [`SIGNIFICANT_TORQUE_SHARE`] of some joint's torque, else `error_torque_share / SIGNIFICANT_TORQUE_SHARE`.
+    pub judged_error: f64,
+}
+
+/// A parameter carrying at least this share of some joint's RMS torque is judged by its relative error; below it,
+/// by its error's torque share relative to this floor.
+pub const SIGNIFICANT_TORQUE_SHARE: f64 = 0.01;
+
+/// The outcome of a convergence run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvergenceReport<const N: usize> {
+    /// The robot's name.
+    pub robot: &'static str,
+    /// One row per base parameter, in the model's order.
+    pub parameters: Vec<ParameterRow>,
+    /// The largest `|q_d − q|` per joint over the run.
+    pub max_tracking_error: [f64; N],
+    /// The largest `|q_d − q|` per joint over the last tenth of the run.
+    pub final_tracking_error: [f64; N],
+    /// Samples in which a drive limit was active.
+    pub saturated_samples: usize,
+    /// Simulated time (s).
+    pub simulated_seconds: f64,
+    /// The drives' peak torques (N m or N).
+    pub drive_peak_torque: [f64; N],
+    /// The largest commanded `|τ_j|` over the run relative to the drive's peak torque.
+    pub peak_torque_use: [f64; N],
+    /// Every signal at every sampling instant.
+    pub log: Log<N>,
+}
+
+impl<const N: usize> ConvergenceReport<N> {
+    /// The largest judged error over the parameters, with the parameter's name.
+    pub fn worst(&self) -> Option<(&'static str, f64)> {
+        self.parameters.iter().map(|p| (p.name, p.judged_error)).max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
+    /// Tuned defaults for a model and sampling period (what `symdyn converge ROBOT` uses); see the module docs.
+    pub fn defaults<M: RobotModel<N, B>>(model: &M, sample_period: f64, gear: [f64; N]) -> Self {
+        let position = model.position_limits();
+        let velocity = model.velocity_limits();
+        let centre = std::array::from_fn(|j| {
+            let [lo, hi] = position[j];
+            if lo.is_finite() && hi.is_finite() { 0.5 * (lo + hi) } else { 0.0 }
+        });
+        let motion = MotionSettings {
+            kind: MotionKind::Fourier,
+            centre,
+            fraction: 0.8,
+            acceleration: velocity.map(|v| 2.0 * v),
+            base_frequency: 0.1,
+            harmonics: 5,
+            dwell: 0.3,
+            seed: 1,
+        };
+        let gains = default_gains(model, sample_period, &motion);
+        // The filter spans ten periods; the prediction error weighs 10⁴ times the tracking error (see the module
+        // docs for the measurements behind these numbers).
+        let filter = 10.0 * sample_period;
+        let composite =
+            CompositeAdaptation { coulomb_deadband: 0.01, ..CompositeAdaptation::least_squares(filter, 1e4, 0.0) };
+        ConvergenceConfig {
+            sample_period,
+            scale: 5.0,
+            duration: 60.0,
+            strategy: None,
+            gear,
+            gains,
+            composite: Some(composite),
+            hold_lead: 0.5,
+            coulomb_smoothing: Some(0.005),
+            motion,
+            drive_margin: 1.0,
+            back_emf_feedforward: true,
+            ideal_actuators: false,
+            velocity: VelocityMeasurement::Exact,
+            true_parameters: None,
+            initial_estimates: None,
+            seed: 1,
+        }
+    }
+
+    /// The paper's controller on the same plant and motion: no composite term, no hold lead, `sign(q̇_r)`, and the
+    /// drives' plain PI current loops (for comparisons).
+    pub fn paper_law(mut self) -> Self {
+        self.composite = None;
+        self.hold_lead = 0.0;
+        self.coulomb_smoothing = None;
+        self.back_emf_feedforward = false;
+        self
+    }
+
+    /// Recomputes `Γ⁻¹` by [`balanced_gamma_inverse`] for the `K_D` in the gains, at rate `rate` (1/s).
+    pub fn balance_rates<M: RobotModel<N, B>>(&mut self, model: &M, rate: f64) -> Result<(), ConvergenceError> {
+        self.gains.gamma_inverse =
+            balanced_gamma_inverse(&influences_from_model(model, self.seed), &self.gains.kd, rate)?;
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), ConvergenceError> {
+        let bad = |setting, value, requirement| Err(ConvergenceError::BadSetting { setting, value, requirement });
+        let positive = "positive and finite";
+        if !(self.sample_period.is_finite() && self.sample_period > 0.0) {
+            return bad("sample_period", self.sample_period, positive);
+        }
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            return bad("scale", self.scale, positive);
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return bad("duration", self.duration, positive);
+        }
+        if !(self.drive_margin.is_finite() && self.drive_margin >= 1.0) {
+            return bad("drive_margin", self.drive_margin, "at least 1 and finite");
+        }
+        if !(self.motion.fraction > 0.0 && self.motion.fraction <= 1.0) {
+            return bad("motion.fraction", self.motion.fraction, "in (0, 1]");
+        }
+        if !(self.motion.base_frequency.is_finite() && self.motion.base_frequency > 0.0) {
+            return bad("motion.base_frequency", self.motion.base_frequency, positive);
+        }
+        if self.motion.harmonics == 0 {
+            return bad("motion.harmonics", 0.0, "at least 1");
+        }
+        if !(self.motion.dwell.is_finite() && self.motion.dwell >= 0.0) {
+            return bad("motion.dwell", self.motion.dwell, "non-negative and finite");
+        }
+        for (setting, values) in
+            [("true_parameters", &self.true_parameters), ("initial_estimates", &self.initial_estimates)]
+        {
+            if let Some(v) = values.iter().flatten().find(|v| !v.is_finite()) {
+                return bad(setting, *v, "finite");
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The default gains from the nominal model (what a designer knows before identification) along the motion's
+/// range: `K_D,j = 0.2 · H̄_jj / T_s` with `H̄_jj` the mean diagonal of the mass matrix over the range (so that
+/// `K_D T_s / H_jj ≈ 0.2`: well inside the sampled loop's stability), `Λ = min(0.1 / T_s, 30/s)`, `K_P = 0` (no
+/// integral: it would take up what the adaptation should explain), and `Γ⁻¹` balanced at 3/s
+/// ([`balanced_gamma_inverse`]).
+fn default_gains<M: RobotModel<N, B>, const N: usize, const B: usize>(
+    model: &M,
+    sample_period: f64,
+    motion: &MotionSettings<N>,
+) -> SlotineLiGains<N, B> {
+    let beta = model.nominal_base_parameters();
+    let limits = model.position_limits();
+    let mut mean = [0.0; N];
+    let samples = 16;
+    for k in 0..samples {
+        // Poses along the diagonal of the motion's range, from one end to the other.
+        let x = (k as f64 + 0.5) / samples as f64 * 2.0 - 1.0;
+        let q: [f64; N] = std::array::from_fn(|j| {
+            let [lo, hi] = limits[j];
+            let (lo, hi) = if lo.is_finite() && hi.is_finite() { (lo, hi) } else { (-1.0, 1.0) };
+            let c = motion.centre[j];
+            c + motion.fraction * x * if x > 0.0 { hi - c } else { c - lo }
+        });
+        let h = model.mass_matrix(&q, &beta);
+        for j in 0..N {
+            mean[j] += h[j][j] / samples as f64;
+        }
+    }
+    let period = sample_period.max(1e-9);
+    let kd = mean.map(|h| 0.2 * h.max(1e-9) / period);
+    let lambda = [(0.1 / period).min(30.0); N];
+    let gamma_inverse = balanced_gamma_inverse(&influences_from_model(model, 1), &kd, 3.0).unwrap_or([1.0; B]);
+    SlotineLiGains { lambda, kp: [0.0; N], kd, gamma_inverse }
+}
+
+/// The reference motion of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ConvergenceMotion<const N: usize> {
+    /// A Fourier series faded in from its centre over its first period.
+    Fourier {
+        /// The series.
+        series: FourierTrajectory<N>,
+        /// The centre it fades in from.
+        centre: [f64; N],
+        /// The fade-in time (s).
+        fade: f64,
+    },
+    /// A motion cycle.
+    Cycle(MotionCycle<N>),
+}
+
+impl<const N: usize> Trajectory<N> for ConvergenceMotion<N> {
+    fn duration(&self) -> f64 {
+        match self {
+            ConvergenceMotion::Fourier { series, .. } => series.duration(),
+            ConvergenceMotion::Cycle(c) => c.duration(),
+        }
+    }
+    fn reference(&self, t: f64) -> Reference<N> {
+        match self {
+            ConvergenceMotion::Fourier { series, centre, fade } => {
+                let r = series.reference(t);
+                if t >= *fade || t.is_nan() {
+                    return r;
+                }
+                // q = c + w (f − c) with w(u) = 1 − (1 − u)³, u = t/T: q(0) = c, the excursion grows from the
+                // first instant (a joint that crept away from rest would make the Coulomb terms chatter), and
+                // w, ẇ, ẅ join the series smoothly (ẇ = ẅ = 0 at u = 1).
+                let u = (t / fade).max(0.0);
+                let v = 1.0 - u;
+                let w = 1.0 - v * v * v;
+                let wd = 3.0 * v * v / fade;
+                let wdd = -6.0 * v / (fade * fade);
+                Reference {
+                    q: std::array::from_fn(|j| centre[j] + w * (r.q[j] - centre[j])),
+                    qd: std::array::from_fn(|j| w * r.qd[j] + wd * (r.q[j] - centre[j])),
+                    qdd: std::array::from_fn(|j| w * r.qdd[j] + 2.0 * wd * r.qd[j] + wdd * (r.q[j] - centre[j])),
+                    phase: r.phase,
+                }
+            }
+            ConvergenceMotion::Cycle(c) => c.reference(t),
+        }
+    }
+}
+
+/// Checks a motion sampled every 10 ms over `duration` seconds against `limits`.
+fn check_limits<const N: usize, T: Trajectory<N>>(
+    trajectory: &T,
+    limits: &JointLimits<N>,
+    duration: f64,
+) -> Result<(), TrajectoryError> {
+    let steps = (duration / 0.01).ceil() as usize;
+    for k in 0..=steps {
+        let r = trajectory.reference(k as f64 * 0.01);
+        for j in 0..N {
+            let [lo, hi] = limits.position[j];
+            let out =
+                |limit, value, bound| TrajectoryError::OutOfLimits { joint: j, limit, value, bound, segment: None };
+            if r.q[j] < lo {
+                return Err(out(Limit::Position, r.q[j], lo));
+            }
+            if r.q[j] > hi {
+                return Err(out(Limit::Position, r.q[j], hi));
+            }
+            if r.qd[j].abs() > limits.velocity[j] {
+                return Err(out(Limit::Velocity, r.qd[j].abs(), limits.velocity[j]));
+            }
+            if r.qdd[j].abs() > limits.acceleration[j] {
+                return Err(out(Limit::Acceleration, r.qdd[j].abs(), limits.acceleration[j]));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds the run's reference motion for `duration` seconds.
+pub fn motion<M: RobotModel<N, B>, const N: usize, const B: usize>(
+    model: &M,
+    settings: &MotionSettings<N>,
+    duration: f64,
+) -> Result<ConvergenceMotion<N>, ConvergenceError> {
+    let limits = JointLimits::of_model(model, settings.acceleration);
+    limits.validate()?;
+    match settings.kind {
+        MotionKind::Fourier => {
+            // One period more than the run: the reference must not stop (and jump to rest) at the last instant.
+            let periods = (duration * settings.base_frequency).floor() + 1.0;
+            let series = FourierTrajectory::random(
+                settings.base_frequency,
+                settings.harmonics,
+                settings.centre,
+                periods,
+                &limits,
+                settings.fraction,
+                settings.seed,
+            )?;
+            let motion =
+                ConvergenceMotion::Fourier { series, centre: settings.centre, fade: 1.0 / settings.base_frequency };
+            check_limits(&motion, &limits, duration)?;
+            Ok(motion)
+        }
+        MotionKind::Cycle => {
+            let f = settings.fraction;
+            let centre = settings.centre;
+            let amplitude: [f64; N] = std::array::from_fn(|j| {
+                let [lo, hi] = limits.position[j];
+                f * (hi - centre[j]).min(centre[j] - lo)
+            });
+            let ramp = 0.25;
+            let profile = Profile::Trapezoidal { ramp_fraction: ramp };
+            // The time of a move of `distance` on joint j within the velocity and acceleration limits (× fraction).
+            let time = |j: usize, distance: f64| {
+                let d = distance.abs();
+                let by_velocity = d / ((1.0 - ramp) * f * limits.velocity[j]);
+                let by_acceleration = (d / (ramp * (1.0 - ramp) * f * limits.acceleration[j])).sqrt();
+                by_velocity.max(by_acceleration).max(0.05)
+            };
+            let mut builder = MotionCycle::builder(centre).limits(limits);
+            for j in (0..N).rev() {
+                for target in [centre[j] + amplitude[j], centre[j] - amplitude[j], centre[j]] {
+                    let from = builder.pose()[j];
+                    builder = builder.move_joints(&[(j, target)], time(j, target - from), profile);
+                    builder = builder.dwell(settings.dwell.max(1e-3));
+                }
+            }
+            for sign in [1.0, -1.0, 0.0] {
+                let target: [f64; N] = std::array::from_fn(|j| centre[j] + sign * amplitude[j]);
+                let from = *builder.pose();
+                let t = (0..N).map(|j| time(j, target[j] - from[j])).fold(0.05, f64::max);
+                builder = builder.move_to(target, t, profile).dwell(settings.dwell.max(1e-3));
+            }
+            let one = builder.clone().build(1)?;
+            let repeats = (duration / one.cycle_duration()).floor() as usize + 1;
+            Ok(ConvergenceMotion::Cycle(builder.build(repeats)?))
+        }
+    }
+}
+
+/// RMS of every regressor column per joint and of every joint torque along `trajectory` (true parameters), sampled
+/// every 10 ms over at most `duration` seconds.
+fn excitation<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, const B: usize>(
+    model: &M,
+    truth: &[f64; B],
+    trajectory: &T,
+    duration: f64,
+) -> ([[f64; B]; N], [f64; N]) {
+    let dt = 0.01;
+    let steps = ((duration.min(trajectory.duration()) / dt).ceil() as usize).max(1);
+    let mut columns = [[0.0; B]; N];
+    let mut torque = [0.0; N];
+    for k in 0..steps {
+        let r = trajectory.reference(k as f64 * dt);
+        let y = model.slotine_li_regressor(&r.q, &r.qd, &r.qd, &r.qdd);
+        for j in 0..N {
+            let tau: f64 = (0..B).map(|i| y[j][i] * truth[i]).sum();
+            torque[j] += tau * tau;
+            for i in 0..B {
+                columns[j][i] += y[j][i] * y[j][i];
+            }
+        }
+    }
+    let n = steps as f64;
+    (columns.map(|row| row.map(|c| (c / n).sqrt())), torque.map(|t| (t / n).sqrt()))
+}
+
+/// The table rows for estimates `estimated` against `truth`.
+pub fn parameter_rows<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, const B: usize>(
+    model: &M,
+    truth: &[f64; B],
+    estimated: &[f64],
+    trajectory: &T,
+    duration: f64,
+) -> Vec<ParameterRow> {
+    let (columns, torque) = excitation(model, truth, trajectory, duration);
+    let names = model.base_parameter_names();
+    (0..B)
+        .map(|i| {
+            let (real, est) = (truth[i], estimated.get(i).copied().unwrap_or(f64::NAN));
+            let sensitivity =
+                (0..N).map(|j| if torque[j] > 0.0 { columns[j][i] / torque[j] } else { 0.0 }).fold(0.0, f64::max);
+            let torque_share = real.abs() * sensitivity;
+            let error_torque_share = (est - real).abs() * sensitivity;
+            let judged_error = if torque_share >= SIGNIFICANT_TORQUE_SHARE {
+                (est - real).abs() / real.abs()
+            } else {
+                error_torque_share / SIGNIFICANT_TORQUE_SHARE
+            };
+            ParameterRow {
+                name: names[i],
+                real,
+                estimated: est,
+                accuracy_percent: accuracy_percent(real, est),
+                relative_error: if real == 0.0 { None } else { Some((est - real).abs() / real.abs()) },
+                torque_share,
+                error_torque_share,
+                judged_error,
+            }
+        })
+        .collect()
+}
+
+/// `100 · real / estimated`, `None` where either is 0 (or the estimate is not finite).
+pub fn accuracy_percent(real: f64, estimated: f64) -> Option<f64> {
+    if real == 0.0 || estimated == 0.0 || !estimated.is_finite() { None } else { Some(100.0 * real / estimated) }
+}
+
+/// Drives for a run: per joint the larger of the drives sized (by [`Drives::sized_for_motion`]) for the true
+/// parameters and for the initial estimates, each × `margin`.
+pub fn size_drives<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, const B: usize>(
+    model: &M,
+    truth: &[f64; B],
+    initial: &[f64; B],
+    trajectory: &T,
+    gear: [f64; N],
+    margin: f64,
+) -> Result<Drives<N>, DriveError> {
+    let for_truth = Drives::sized_for_motion(model, &truth.map(|b| margin * b), trajectory, 0.01, gear)?;
+    let for_initial = Drives::sized_for_motion(model, &initial.map(|b| margin * b), trajectory, 0.01, gear)?;
+    Ok(Drives {
+        joints: std::array::from_fn(|j| {
+            let (a, b) = (for_truth.joints[j], for_initial.joints[j]);
+            if b.peak_torque() > a.peak_torque() { b } else { a }
+        }),
+    })
+}
+
+/// Runs the convergence test (see the module docs); `progress` gets the fraction done (0…1).
+pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
+    model: M,
+    config: &ConvergenceConfig<N, B>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<ConvergenceReport<N>, ConvergenceError> {
+    config.validate()?;
+    let truth = config.true_parameters.unwrap_or_else(|| model.nominal_base_parameters());
+    let initial = config.initial_estimates.unwrap_or_else(|| truth.map(|b| config.scale * b));
+    let trajectory = motion(&model, &config.motion, config.duration)?;
+    let mut drives = size_drives(&model, &truth, &initial, &trajectory, config.gear, config.drive_margin)?;
+    if config.back_emf_feedforward {
+        drives.joints = drives.joints.map(|d| d.with_back_emf_feedforward());
+    }
+    let strategy = match &config.strategy {
+        Some(s) => s.clone(),
+        None => Strategy::default_for(
+            &model.base_parameter_names(),
+            &influences_from_model(&model, config.seed),
+            config.duration,
+        )?,
+    };
+    let mut controller = SlotineLi::new(model.clone(), config.gains, initial)?
+        .with_strategy(strategy)?
+        .with_hold_lead(config.hold_lead)?;
+    if let Some(v) = config.coulomb_smoothing {
+        controller = controller.with_coulomb_smoothing(v)?;
+    }
+    if let Some(c) = config.composite {
+        controller = controller.with_composite(c)?;
+    }
+    let actuation = if config.ideal_actuators { Actuation::Ideal } else { Actuation::Drives(drives) };
+    let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?
+        .with_velocity_measurement(config.velocity);
+    let log = sim.run_with_progress(&mut controller, &trajectory, config.duration, progress)?;
+    let estimated = log.final_estimates().map(<[f64]>::to_vec).unwrap_or_default();
+    let parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);
+    let drive_peak_torque = drives.joints.map(|d| d.peak_torque());
+    let mut peak_torque_use = [0.0_f64; N];
+    let mut final_tracking_error = [0.0_f64; N];
+    let tail = 0.9 * log.simulated_seconds();
+    for s in &log.samples {
+        for j in 0..N {
+            peak_torque_use[j] = peak_torque_use[j].max(s.torque[j].abs() / drive_peak_torque[j]);
+            if s.t >= tail {
+                final_tracking_error[j] = final_tracking_error[j].max((s.q_ref[j] - s.q[j]).abs());
+            }
+        }
+    }
+    Ok(ConvergenceReport {
+        robot: model.name(),
+        parameters,
+        max_tracking_error: log.max_tracking_error(),
+        final_tracking_error,
+        saturated_samples: log.saturated_samples(),
+        simulated_seconds: log.simulated_seconds(),
+        drive_peak_torque,
+        peak_torque_use,
+        log,
+    })
+}
