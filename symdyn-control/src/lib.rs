@@ -36,6 +36,7 @@
 
 pub mod computed_torque;
 pub mod error;
+pub mod gains;
 pub mod pd_gravity;
 pub mod pid;
 pub mod slotine_li;

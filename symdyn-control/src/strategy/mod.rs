@@ -83,7 +83,7 @@ pub use influences::{ParameterInfluence, influences_from_model};
 pub use influences::Influences;
 
 use crate::Phase;
-use crate::slotine_li::SlotineLiGains;
+use crate::gains::SlotineLiGains;
 
 /// A position in a strategy file, 1-based line and column (in characters).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
