@@ -190,9 +190,14 @@ fn too_short_a_record_is_an_error() {
     let q: Vec<[f64; 1]> = time.iter().map(|&t| [emps_motion(t).0]).collect();
     let tau: Vec<[f64; 1]> = time.iter().map(|&t| [emps_force(emps_motion(t).1, emps_motion(t).2)]).collect();
     let record = Record::from_samples("short", &time, &q, None, &tau).expect("valid");
+    // 120 samples to estimate from, 30 held out: the cutoff's range ends at fs/4 (edges of 20 samples), which the
+    // estimation part allows and the held-out part does not.
     let e = identify(&Emps, &record, None, &IdentifyOptions::default()).expect_err("150 samples");
-    assert!(matches!(e, IdimError::TooShort { samples: 120, .. }), "{e}");
-    assert!(e.to_string().contains("too few"), "{e}");
+    assert!(matches!(e, IdimError::TooShort { samples: 30, needed: 43, .. }), "{e}");
+    assert!(e.to_string().contains("too few") && e.to_string().contains("samples 121..150"), "{e}");
+    let whole = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+    let e = identify(&Emps, &record.slice(0..40), None, &whole).expect_err("40 samples");
+    assert!(matches!(e, IdimError::TooShort { samples: 40, needed: 43, .. }), "{e}");
 }
 
 #[test]

@@ -272,3 +272,37 @@ fn bad_input_is_named() {
     let missing = Path::new(&good).with_file_name("missing.csv");
     assert_fails_with(&symdyn(&["identify", "emps", "--data", missing.to_str().expect("UTF-8")]), &["missing.csv"]);
 }
+
+#[test]
+fn the_report_says_which_cutoff_was_chosen_and_why() {
+    // 20 s of the EMPS motion (harmonics at 0.5 and 1.5 Hz): the default cutoff is 7 × its bandwidth, about 1.5 Hz
+    // plus the window's spread (1.7/T, T = 16 s estimated), far below the sampling rate / 20.
+    let dir = TempDir::new("cutoff");
+    let data = dir.file("emps.csv");
+    write_emps(&data, 20_000, None);
+    let mut args = vec!["identify", "emps", "--data", &data];
+    args.extend_from_slice(&EMPS_COLUMNS);
+    let out = symdyn(&args);
+    assert!(out.status.success(), "identify failed:\n{}", stderr(&out));
+    let text = stdout(&out);
+    let line =
+        text.lines().find(|l| l.starts_with("low-pass cutoff ")).unwrap_or_else(|| panic!("no cutoff line:\n{text}"));
+    let cutoff: f64 =
+        line["low-pass cutoff ".len()..].split(' ').next().and_then(|c| c.parse().ok()).expect("a number");
+    assert!((10.5..=12.0).contains(&cutoff), "cutoff {cutoff} Hz, want 7 × about 1.6 Hz: {line}");
+    for word in ["= 7 × the motion's bandwidth", "99.9 %", "velocity by central differences", "q1"] {
+        assert!(line.contains(word), "the cutoff line should contain `{word}`: {line}");
+    }
+    // With --json the note goes to stderr, and stdout stays one JSON object.
+    args.push("--json");
+    let out = symdyn(&args);
+    assert!(out.status.success(), "identify failed:\n{}", stderr(&out));
+    assert!(stderr(&out).contains("note: low-pass cutoff"), "stderr:\n{}", stderr(&out));
+    assert_eq!(stdout(&out).trim().lines().count(), 1, "one line of JSON:\n{}", stdout(&out));
+    // A given cutoff wins, and says so.
+    args.pop();
+    args.extend_from_slice(&["--cutoff", "30"]);
+    let text = stdout(&symdyn(&args));
+    assert!(text.contains("low-pass cutoff 30 Hz as given"), "{text}");
+    assert!(text.contains("Butterworth order 4 at 30 Hz"), "{text}");
+}

@@ -24,19 +24,30 @@
 //! 1. **Uniform grid** ([`Record::uniform`]): steps within 1 % of the median are taken as uniform; otherwise every
 //!    signal is resampled onto the median step by piecewise-cubic Hermite interpolation (the measured velocities
 //!    are the slopes of the positions when given).
-//! 2. **Preprocessing** ([`Preprocess`]): a zero-phase Butterworth low-pass (order 4, cutoff `fs/20` by default;
-//!    forward and backward) on the positions and measured velocities; velocities and accelerations by central
-//!    differences of the filtered signals; the regressor is evaluated at every sample, and its columns and the
-//!    torques pass through the same zero-phase filter (parallel filtering: the regressor is nonlinear in the
-//!    motion, and `sign q̇` jumps where the filtered torque cannot); the edges are dropped (`⌈5 fs/fc⌉` samples
-//!    each side) and the rest decimated by `⌊0.5 fs/fc⌋`, so that the filtered noise is nearly white from kept
-//!    sample to kept sample. Choose the cutoff about 5–10 times the highest frequency of the motion: a cutoff far
-//!    above it lets acceleration noise into the regressor and biases the inertias towards zero.
-//! 3. **Stacked regressor** ([`Observation`]): the model's base regressor `Y_b(q, q̇, q̇, q̈)` (the Slotine–Li
+//! 2. **Cutoff** ([`cutoff`], [`CutoffRule`]): unless given, the low-pass cutoff follows the motion. Per joint,
+//!    the Hann-windowed periodogram of the detrended measured velocity (or of the central differences of the
+//!    positions) gives the joint's bandwidth: the frequency below which 99.9 % of the power lies, counting only
+//!    bins below `fs/4` around which the power (8 bins averaged) stands more than 100 times above the noise floor,
+//!    each less the floor. The noise is taken as white in the measured velocity, or in the positions and so
+//!    `∝ sin²(2πf/fs)` in their differences, its level from the bins between `fs/4` and `fs/2`, where the motion
+//!    has none. The cutoff is 7 times the largest bandwidth over the joints (Gautier's rule of thumb: 5 to 10
+//!    times, so that the filter does not distort the dynamics), clamped to `[20 fs/n, fs/4]` (`n` the samples of
+//!    the shortest record preprocessed: the default edges then leave at least half of it; `fs/4` is half the
+//!    Nyquist frequency). It is chosen once, from the estimation data, and applied to the validation data too. A
+//!    cutoff far above the motion lets acceleration noise into the regressor and biases the inertias towards zero;
+//!    far below, it distorts the motion. The EMPS axis moves up to 7.2 Hz (cutoff 50 Hz at 1 kHz), the Panda's
+//!    exciting trajectory up to 0.46 Hz (cutoff 3.2 Hz, or 4.6 Hz for the shorter held-out part).
+//! 3. **Preprocessing** ([`Preprocess`]): a zero-phase Butterworth low-pass (order 4, forward and backward) on the
+//!    positions and measured velocities; velocities and accelerations by central differences of the filtered
+//!    signals; the regressor is evaluated at every sample, and its columns and the torques pass through the same
+//!    zero-phase filter (parallel filtering: the regressor is nonlinear in the motion, and `sign q̇` jumps where the
+//!    filtered torque cannot); the edges are dropped (`⌈5 fs/fc⌉` samples each side) and the rest decimated by
+//!    `⌊0.5 fs/fc⌋`, so that the filtered noise is nearly white from kept sample to kept sample.
+//! 4. **Stacked regressor** ([`Observation`]): the model's base regressor `Y_b(q, q̇, q̇, q̈)` (the Slotine–Li
 //!    regressor with `q̇_r = q̇`, `q̈_r = q̈`: the inverse-dynamics regressor, `Y_b β = τ`) plus a viscous (`q̇_j`),
 //!    Coulomb (`sign q̇_j`) and offset (`1`) column per joint for each of `FVj`, `FCj`, `FOj` that is not already
 //!    a base parameter of the model ([`Layout`]), rows stacked sample by sample.
-//! 4. **Least squares** ([`estimate()`]): Householder QR of the column-scaled system, joint by joint (never the
+//! 5. **Least squares** ([`estimate()`]): Householder QR of the column-scaled system, joint by joint (never the
 //!    normal equations); ordinary least squares, then weighted least squares (Gautier) with the rows of joint `j`
 //!    divided by `σ̂_j`, the standard deviation of joint `j`'s residual (`σ̂_j² = ‖ρ_j‖² / (r_j (1 − P/r))`, `r_j`
 //!    its rows, `P` parameters, `r` all rows), from the OLS residuals first, then re-estimated from the weighted
@@ -44,16 +55,18 @@
 //!    `σ̂² = ‖ρ_w‖² / (r − P)`; relative standard deviations `100 σ/|θ|`. The condition number reported is that of
 //!    the stacked regressor with every column scaled to unit norm (rows unweighted). A singular value below
 //!    `10⁻⁹` × the largest is a rank deficiency: an error naming the parameters of each null direction.
-//! 5. **Essential parameters** (Pham and Gautier, [`EssentialOptions`]): the parameter with the largest relative
+//! 6. **Essential parameters** (Pham and Gautier, [`EssentialOptions`]): the parameter with the largest relative
 //!    standard deviation is dropped and the rest estimated again, while that deviation is at least 10 % and the
 //!    weighted relative error grows by at most 1 percentage point over the full model's.
-//! 6. **Validation** ([`validate`]): the torques predicted through the model's inverse dynamics (plus the added
+//! 7. **Validation** ([`validate`]): the torques predicted through the model's inverse dynamics (plus the added
 //!    friction) on other data — a validation record, or by default the last 20 % of the run, held out of the
-//!    estimation — with the RMS error per joint and `100 ‖τ − τ̂‖/‖τ‖`.
+//!    estimation — preprocessed with the estimation's cutoff and taken at every sample between the edges (a
+//!    decimated figure would depend on which samples the decimation keeps: ±0.7 points on the EMPS validation
+//!    run), with the RMS error per joint and `100 ‖τ − τ̂‖/‖τ‖`.
 //!
 //! Real runs: `symdyn identify emps --data data_emps.csv --time-column t_s --q-columns q_meas_m --torque-column
-//! 1=u_V --gain 1=35.15065188` for the EMPS axis, and `symdyn identify panda --data panda.csv --cutoff 10` for the
-//! Panda log of Gaz et al. converted by the example `identify_panda_csv`.
+//! 1=u_V --gain 1=35.15065188` for the EMPS axis, and `symdyn identify panda --data panda.csv` for the Panda log of
+//! Gaz et al. converted by the example `identify_panda_csv`.
 //!
 //! [`consistency`] checks the estimate for physical consistency (a completion to standard parameters with every
 //! link's pseudo-inertia positive definite) and offers the nearest consistent estimate; [`payload`] identifies a
@@ -81,6 +94,8 @@
 //! ```
 //!
 //! [`Columns`]: crate::idim::Columns
+//! [`CutoffRule`]: crate::idim::CutoffRule
+//! [`cutoff`]: crate::idim::cutoff
 //! [`EssentialOptions`]: crate::idim::EssentialOptions
 //! [`Layout`]: crate::idim::Layout
 //! [`Observation`]: crate::idim::Observation
@@ -94,6 +109,7 @@
 //! [`validate`]: crate::idim::validate()
 
 pub mod consistency;
+pub mod cutoff;
 pub mod estimate;
 pub mod excitation;
 pub mod filter;
@@ -103,13 +119,15 @@ pub mod pipeline;
 pub mod preprocess;
 pub mod record;
 pub mod regressor;
+pub mod spectrum;
 pub mod validation;
 
 pub use consistency::{Consistency, ConsistencyOptions, check_consistency};
+pub use cutoff::{CutoffChoice, CutoffReason, CutoffRule, NoiseShape, VelocitySignal, choose_cutoff, signal_bandwidth};
 pub use estimate::{EssentialOptions, Estimate, EstimateOptions, Weighting, estimate};
 pub use excitation::{Excitation, ExcitationOptions, FourierTrajectory, design_excitation};
 pub use payload::{Payload, PayloadIdentification, PayloadOptions, identify_payload};
-pub use pipeline::{Identification, IdentifyOptions, identify, prepare, simulate};
+pub use pipeline::{Identification, IdentifyOptions, identify, prepare, prepare_both, simulate};
 pub use preprocess::{Prepared, Preprocess, Preprocessing, Samples};
 pub use record::{Columns, Record, Uniform, Velocities};
 pub use regressor::{FrictionKind, FrictionTerms, Layout, Observation};

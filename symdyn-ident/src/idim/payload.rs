@@ -23,7 +23,7 @@ use super::IdimError;
 use super::consistency::base_map;
 use super::estimate::{Estimate, EstimateOptions, estimate};
 use super::lsq::factor;
-use super::pipeline::{estimation_and_validation, prepare};
+use super::pipeline::{estimation_and_validation, prepare_both};
 use super::preprocess::{Prepared, Preprocess, Preprocessing};
 use super::record::Record;
 use super::regressor::{FrictionKind, FrictionTerms, Observation};
@@ -183,7 +183,7 @@ pub fn identify_payload<M: RobotModel<N, B>, const N: usize, const B: usize>(
     options: &PayloadOptions,
 ) -> Result<PayloadIdentification<N>, IdimError> {
     let (estimation, check) = estimation_and_validation(data, validation, options.estimation_fraction)?;
-    let prepared = prepare::<N>(&estimation, &options.preprocess)?;
+    let (prepared, other) = prepare_both::<N>(&estimation, check.as_ref(), &options.preprocess)?;
     let names = model.standard_parameter_names();
     let links = (0..).take_while(|i| names.get(10 * i + 9).is_some_and(|n| *n == format!("M{}", i + 1))).count();
     if links == 0 {
@@ -360,10 +360,8 @@ pub fn identify_payload<M: RobotModel<N, B>, const N: usize, const B: usize>(
         compare(&s.source, &samples.time, &samples.tau, predicted)
     };
     let fit = predict(&prepared);
-    let validation = match &check {
-        Some(record) => Some(predict(&prepare::<N>(record, &options.preprocess)?)),
-        None => None,
-    };
+    // As in `identify`: the held-out error at every sample between the edges.
+    let validation = other.map(|o| predict(&o.every_sample()));
     Ok(PayloadIdentification {
         payload: Payload { link: links, identifiable: ident, parameters, estimate: est, mass, com, inertia_com },
         preprocessing: prepared.report.clone(),

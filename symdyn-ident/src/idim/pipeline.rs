@@ -6,7 +6,7 @@ use symdyn_model::RobotModel;
 use super::IdimError;
 use super::estimate::{Estimate, EstimateOptions, estimate};
 use super::preprocess::{Prepared, Preprocess, Preprocessing, Samples};
-use super::record::Record;
+use super::record::{Record, Uniform};
 use super::regressor::{FrictionTerms, Layout, Observation};
 use super::validation::{Validation, validate};
 
@@ -49,8 +49,8 @@ pub struct Identification<const N: usize> {
     pub samples: Samples<N>,
     /// Measured against predicted torques on the estimation data.
     pub fit: Validation<N>,
-    /// Measured against predicted torques on the validation data: the validation record, or the held-out end of
-    /// the run.
+    /// Measured against predicted torques on the validation data (the validation record, or the held-out end of
+    /// the run), at every sample between the filter's edges (not decimated).
     pub validation: Option<Validation<N>>,
 }
 
@@ -70,8 +70,14 @@ pub fn estimation_and_validation(
     }
 }
 
-/// Preprocesses a record: uniform grid, filtering, differentiation, decimation.
+/// Preprocesses a record: uniform grid, filtering, differentiation, decimation. Without a given cutoff, the
+/// rule's for this record's motion.
 pub fn prepare<const N: usize>(record: &Record, options: &Preprocess) -> Result<Prepared<N>, IdimError> {
+    options.run(&uniform::<N>(record)?)
+}
+
+/// The record on a uniform grid, checked to have `N` joints.
+fn uniform<const N: usize>(record: &Record) -> Result<Uniform, IdimError> {
     if record.joints() != N {
         return Err(IdimError::ColumnCount {
             input: record.source.clone(),
@@ -80,7 +86,27 @@ pub fn prepare<const N: usize>(record: &Record, options: &Preprocess) -> Result<
             joints: N,
         });
     }
-    options.run(&record.uniform()?)
+    record.uniform()
+}
+
+/// Preprocesses the estimation record and the validation record (if any) alike: without a given cutoff, the
+/// rule's is chosen once, from the estimation record's motion, with the range of the shorter of the two
+/// ([`Preprocess::choose_cutoff`]), and applied to both.
+pub fn prepare_both<const N: usize>(
+    estimation: &Record,
+    validation: Option<&Record>,
+    options: &Preprocess,
+) -> Result<(Prepared<N>, Option<Prepared<N>>), IdimError> {
+    let first = uniform::<N>(estimation)?;
+    let second = validation.map(uniform::<N>).transpose()?;
+    let shortest = second.as_ref().map_or(first.len(), |v| v.len().min(first.len()));
+    let choice = options.choose_cutoff(&first, shortest)?;
+    let first = options.run_with(&first, choice.clone())?;
+    let second = match second {
+        Some(v) => Some(options.run_with(&v, choice)?),
+        None => None,
+    };
+    Ok((first, second))
 }
 
 /// Identifies the base parameters of `model` and the friction of `options.friction` from `data`; validates on
@@ -92,18 +118,13 @@ pub fn identify<M: RobotModel<N, B>, const N: usize, const B: usize>(
     options: &IdentifyOptions,
 ) -> Result<Identification<N>, IdimError> {
     let (estimation, check) = estimation_and_validation(data, validation, options.estimation_fraction)?;
-    let prepared = prepare::<N>(&estimation, &options.preprocess)?;
+    let (prepared, other) = prepare_both::<N>(&estimation, check.as_ref(), &options.preprocess)?;
     let layout = Layout::new(model, &options.friction);
     let obs = Observation::build(model, &layout, &prepared);
     let estimate = estimate(&obs, &layout.names, &options.estimate)?;
     let fit = validate(model, &layout, &estimate.values, &prepared);
-    let validation = match &check {
-        Some(record) => {
-            let other = prepare::<N>(record, &options.preprocess)?;
-            Some(validate(model, &layout, &estimate.values, &other))
-        }
-        None => None,
-    };
+    // The held-out error at every sample: decimated, it would depend on the samples the decimation keeps.
+    let validation = other.map(|other| validate(model, &layout, &estimate.values, &other.every_sample()));
     let samples = prepared.samples();
     Ok(Identification { layout, estimate, preprocessing: prepared.report, samples, fit, validation })
 }

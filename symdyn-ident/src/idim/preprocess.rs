@@ -2,14 +2,19 @@
 //! velocities and torques alike, differentiation, dropping the edges, decimation.
 
 use super::IdimError;
+use super::cutoff::{CutoffChoice, CutoffRule, choose_cutoff};
 use super::filter::{Butterworth, central_difference, second_difference};
 use super::record::Uniform;
 
 /// The preprocessing options; `None` fields take the documented defaults, which follow the sampling rate `fs`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Preprocess {
-    /// Cutoff of the Butterworth low-pass (Hz). Default `fs/20` (50 Hz at 1 kHz).
+    /// Cutoff of the Butterworth low-pass (Hz). Default: from the motion's bandwidth by [`Preprocess::rule`]
+    /// ([`choose_cutoff`]): 7 times the frequency below which 99.9 % of the velocity's power lies, the widest
+    /// joint's, within `[20 fs/n, fs/4]`.
     pub cutoff: Option<f64>,
+    /// How the default cutoff follows the motion (unused when [`Preprocess::cutoff`] is given).
+    pub rule: CutoffRule,
     /// Order of the Butterworth low-pass (applied twice, forward and backward). Default 4.
     pub order: usize,
     /// Keep every `decimation`-th sample. Default `⌊0.5·fs/cutoff⌋` (at least 1), which puts the Nyquist frequency
@@ -27,7 +32,14 @@ pub struct Preprocess {
 
 impl Default for Preprocess {
     fn default() -> Preprocess {
-        Preprocess { cutoff: None, order: 4, decimation: None, edge: None, use_measured_velocity: true }
+        Preprocess {
+            cutoff: None,
+            rule: CutoffRule::default(),
+            order: 4,
+            decimation: None,
+            edge: None,
+            use_measured_velocity: true,
+        }
     }
 }
 
@@ -40,6 +52,8 @@ pub struct Preprocessing {
     pub resampled: bool,
     /// Butterworth cutoff (Hz).
     pub cutoff: f64,
+    /// How the cutoff was chosen.
+    pub cutoff_choice: CutoffChoice,
     /// Butterworth order.
     pub order: usize,
     /// Decimation factor.
@@ -82,9 +96,23 @@ impl<const N: usize> Samples<N> {
 }
 
 impl Preprocess {
-    /// The cutoff, decimation and edge for sampling rate `rate`, checked.
-    pub fn resolve(&self, rate: f64) -> Result<(f64, usize, usize), IdimError> {
-        let cutoff = self.cutoff.unwrap_or(rate / 20.0);
+    /// The cutoff for `record`: the given one, or the rule's ([`choose_cutoff`]) from the record's motion, with
+    /// `shortest` the samples of the shortest record the cutoff will preprocess (the estimation part, a held-out part
+    /// or a validation record; at least this one's).
+    pub fn choose_cutoff(&self, record: &Uniform, shortest: usize) -> Result<CutoffChoice, IdimError> {
+        match self.cutoff {
+            Some(c) => Ok(CutoffChoice::given(c, self.rule)),
+            None => choose_cutoff(record, self.use_measured_velocity, &self.rule, shortest),
+        }
+    }
+
+    /// These options with the cutoff fixed to `choice`'s, so that other records are preprocessed alike.
+    pub fn with_cutoff(&self, choice: &CutoffChoice) -> Preprocess {
+        Preprocess { cutoff: Some(choice.cutoff), ..self.clone() }
+    }
+
+    /// The decimation and edge for sampling rate `rate` and `cutoff`, checked with the cutoff.
+    pub fn resolve(&self, rate: f64, cutoff: f64) -> Result<(usize, usize), IdimError> {
         if !(cutoff.is_finite() && cutoff > 0.0 && cutoff < 0.5 * rate) {
             return Err(IdimError::InvalidOption {
                 option: "cutoff",
@@ -108,13 +136,21 @@ impl Preprocess {
             });
         }
         let edge = self.edge.unwrap_or((5.0 * rate / cutoff).ceil() as usize);
-        Ok((cutoff, decimation, edge))
+        Ok((decimation, edge))
     }
 
     /// Filters and differentiates a uniform record of `N` joints, and chooses the samples kept (edges dropped,
     /// decimated). Velocities and accelerations are central differences of the filtered positions (or the filtered
-    /// measured velocities and their central difference).
+    /// measured velocities and their central difference). Without a given cutoff, the rule's for this record
+    /// ([`Preprocess::choose_cutoff`]).
     pub fn run<const N: usize>(&self, record: &Uniform) -> Result<Prepared<N>, IdimError> {
+        let choice = self.choose_cutoff(record, record.len())?;
+        self.run_with(record, choice)
+    }
+
+    /// [`Preprocess::run`] with the cutoff of `choice` (from [`Preprocess::choose_cutoff`], possibly on another
+    /// record), reported with it.
+    pub fn run_with<const N: usize>(&self, record: &Uniform, choice: CutoffChoice) -> Result<Prepared<N>, IdimError> {
         if record.q.len() != N {
             return Err(IdimError::ColumnCount {
                 input: record.source.clone(),
@@ -124,7 +160,8 @@ impl Preprocess {
             });
         }
         let rate = record.rate();
-        let (cutoff, decimation, edge) = self.resolve(rate)?;
+        let cutoff = choice.cutoff;
+        let (decimation, edge) = self.resolve(rate, cutoff)?;
         let filter = Butterworth::low_pass(self.order, cutoff, rate)?;
         let n = record.len();
         let needed = 2 * edge + 3;
@@ -157,6 +194,7 @@ impl Preprocess {
             rate,
             resampled: record.resampled,
             cutoff,
+            cutoff_choice: choice,
             order: self.order,
             decimation,
             edge,
@@ -219,6 +257,17 @@ impl<const N: usize> Prepared<N> {
     /// True when there are no samples.
     pub fn is_empty(&self) -> bool {
         self.q.is_empty()
+    }
+
+    /// The same preprocessing with every sample between the edges kept (no decimation): for a torque-error figure
+    /// that does not depend on which samples the decimation happens to keep.
+    pub fn every_sample(mut self) -> Prepared<N> {
+        let n = self.len();
+        let edge = self.report.edge;
+        self.keep = (edge..n.saturating_sub(edge)).collect();
+        self.report.decimation = 1;
+        self.report.samples = self.keep.len();
+        self
     }
 
     /// The signals `produce(k, out)` writes (`width` values for sample `k`), zero-phase filtered at the full rate

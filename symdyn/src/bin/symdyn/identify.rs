@@ -13,8 +13,9 @@ use anyhow::{Context, Result, anyhow, bail};
 use serde::Serialize;
 use symdyn_ident::idim::payload::PAYLOAD_PARAMETERS;
 use symdyn_ident::idim::{
-    Columns, ConsistencyOptions, Estimate, EstimateOptions, FrictionTerms, IdentifyOptions, PayloadOptions, Preprocess,
-    Preprocessing, Record, Validation, Velocities, Weighting, check_consistency, identify, identify_payload, validate,
+    Columns, ConsistencyOptions, CutoffReason, CutoffRule, Estimate, EstimateOptions, FrictionTerms, IdentifyOptions,
+    PayloadOptions, Preprocess, Preprocessing, Record, Validation, Velocities, Weighting, check_consistency, identify,
+    identify_payload, validate,
 };
 use symdyn_model::RobotModel;
 
@@ -34,7 +35,10 @@ Other columns are ignored. Other names: --time-column, --q-columns, --qd-columns
 joint, comma-separated) or --torque-column J=NAME for one joint; a torque measured as a voltage takes a gain:
 --gain J=GAIN multiplies column J (the EMPS axis: --torque-column 1=u_V --gain 1=35.15065188).
 
-Method: zero-phase Butterworth low-pass (forward and backward) on positions, velocities and torques; central
+Method: zero-phase Butterworth low-pass (forward and backward) on positions, velocities and torques, its
+cutoff (unless --cutoff) 7 times the motion's bandwidth: the frequency below which 99.9 % of the power of the
+velocity lies (the measured one, else central differences of the positions), above the noise, for the widest
+joint; clamped to [20 fs/n, fs/4] (n the samples of the shortest record filtered) and reported; central
 differences; the regressor columns filtered like the torques (parallel filtering); edges dropped; decimation;
 the base regressor Y_b(q, q̇, q̇, q̈) plus viscous, Coulomb and offset columns for the friction terms the model
 lacks; ordinary, then weighted least squares (per-joint noise variance) by Householder QR. The condition number
@@ -45,7 +49,7 @@ and reports no validation error (null in JSON).
 Examples:
   symdyn identify emps --data data_emps.csv --time-column t_s --q-columns q_meas_m \\
       --torque-column 1=u_V --gain 1=35.15065188 --validate data_emps_pulses.csv
-  symdyn identify panda --data panda.csv --cutoff 10 --plot torques.png";
+  symdyn identify panda --data panda.csv --plot torques.png";
 
 /// Arguments of `symdyn identify`.
 #[derive(Debug, Clone, clap::Args)]
@@ -93,8 +97,9 @@ pub struct IdentifyArgs {
     /// Ignore measured velocities: differentiate the positions.
     #[arg(long)]
     pub no_velocities: bool,
-    /// Cutoff of the low-pass filter in Hz (default: the sampling rate / 20). Choose about 5 to 10 times the
-    /// highest frequency of the motion: a high cutoff lets acceleration noise bias the inertias.
+    /// Cutoff of the low-pass filter in Hz (default: 7 times the motion's bandwidth, from the spectrum of the
+    /// velocities; see below). Choose about 5 to 10 times the highest frequency of the motion: a high cutoff lets
+    /// acceleration noise bias the inertias, a low one distorts the motion.
     #[arg(long, value_name = "HZ")]
     pub cutoff: Option<f64>,
     /// Order of the Butterworth low-pass.
@@ -255,6 +260,7 @@ fn preprocess(args: &IdentifyArgs) -> Result<Preprocess> {
     }
     Ok(Preprocess {
         cutoff: args.cutoff,
+        rule: CutoffRule::default(),
         order: args.filter_order,
         decimation: args.decimate,
         edge: args.edge,
@@ -335,6 +341,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
         }
         let e = &id.payload.estimate;
         if args.json {
+            note_cutoff(&id.preprocessing, model.joint_names().as_slice());
             return write_json(out, model.name(), e, id.validation.as_ref().map(|v| v.relative_error_percent));
         }
         writeln!(
@@ -343,7 +350,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             model.name(),
             id.payload.link
         )?;
-        write_data(out, &data, &id.preprocessing, &split)?;
+        write_data(out, &data, &id.preprocessing, model.joint_names().as_slice(), &split)?;
         let seen: Vec<&str> =
             PAYLOAD_PARAMETERS.iter().zip(&id.payload.identifiable).filter(|(_, b)| **b).map(|(n, _)| *n).collect();
         let unseen: Vec<&str> =
@@ -410,6 +417,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     }
     let e = &id.estimate;
     if args.json {
+        note_cutoff(&id.preprocessing, model.joint_names().as_slice());
         return write_json(out, model.name(), e, id.validation.as_ref().map(|v| v.relative_error_percent));
     }
     let added: Vec<&str> = id.layout.names[id.layout.base..].iter().map(String::as_str).collect();
@@ -424,7 +432,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             format!(" + {} friction parameters added ({})", added.len(), added.join(" "))
         }
     )?;
-    write_data(out, &data, &id.preprocessing, &split)?;
+    write_data(out, &data, &id.preprocessing, model.joint_names().as_slice(), &split)?;
     writeln!(
         out,
         "estimation: {}; condition number (column-scaled stacked regressor): {}",
@@ -493,7 +501,9 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
                 Some(r) => r.clone(),
                 None => data.split(fraction.unwrap_or(0.8))?.1,
             };
-            let prepared = symdyn_ident::idim::prepare::<N>(&record, &options.preprocess)?;
+            // The cutoff chosen for the estimation applies to the validation data as well.
+            let same = options.preprocess.with_cutoff(&id.preprocessing.cutoff_choice);
+            let prepared = symdyn_ident::idim::prepare::<N>(&record, &same)?.every_sample();
             let c = validate(model, &id.layout, &consistency.corrected, &prepared);
             writeln!(
                 out,
@@ -506,8 +516,15 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     Ok(())
 }
 
+/// With `--json`: the cutoff chosen and why, as a note on stderr (stdout has only the JSON object).
+fn note_cutoff(p: &Preprocessing, joints: &[&str]) {
+    if p.cutoff_choice.reason != CutoffReason::Given {
+        eprintln!("note: low-pass {}", p.cutoff_choice.explanation(joints));
+    }
+}
+
 /// The data and preprocessing lines of the report.
-fn write_data(out: &mut impl Write, data: &Record, p: &Preprocessing, split: &str) -> Result<()> {
+fn write_data(out: &mut impl Write, data: &Record, p: &Preprocessing, joints: &[&str], split: &str) -> Result<()> {
     let t = &data.time;
     writeln!(
         out,
@@ -529,6 +546,7 @@ fn write_data(out: &mut impl Write, data: &Record, p: &Preprocessing, split: &st
         p.decimation,
         p.samples
     )?;
+    writeln!(out, "low-pass {}", p.cutoff_choice.explanation(joints))?;
     writeln!(out, "split: {split}")?;
     Ok(())
 }
