@@ -2,39 +2,17 @@
 //! readable `inspect` output, and every bad input ending with exit code 1 and a message naming the problem.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use symdyn::dynamics::rnea;
 use symdyn::robot::Robot;
+
+mod command;
+use command::{assert_fails_with, stderr, stdout, symdyn};
 
 /// A PUMA 560 state with every velocity nonzero, so that viscous and Coulomb friction contribute.
 const Q: &str = "0.3,-0.7,1.1,-0.4,0.9,-1.3";
 const QD: &str = "0.5,-0.8,0.35,-1.2,0.6,0.9";
 const QDD: &str = "-1.5,0.4,2.2,-0.3,1.7,-0.9";
-
-/// Runs the built binary with `args`.
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn")).args(args).output().expect("the symdyn binary runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// Asserts a failure with exit code 1 whose stderr contains every one of `words`; returns stderr.
-fn assert_fails_with(out: &Output, words: &[&str]) -> String {
-    let err = stderr(out);
-    assert_eq!(out.status.code(), Some(1), "exit code; stderr:\n{err}");
-    for word in words {
-        assert!(err.contains(word), "stderr should contain `{word}`, got:\n{err}");
-    }
-    assert!(!err.contains("panicked"), "no panic expected, got:\n{err}");
-    err
-}
 
 fn parse_list(text: &str) -> Vec<f64> {
     text.split(',').map(|x| x.parse().expect("test constant")).collect()

@@ -2,57 +2,14 @@
 //! JSON object's exact shape and values against the known answer, the text report, the plot files, the payload
 //! mode, and bad input ending with exit code 1 and a message naming the problem.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use generated::Puma5603Dof;
 use symdyn_ident::idim::{ExcitationOptions, FrictionTerms, Layout, design_excitation, simulate};
 use symdyn_model::RobotModel;
 
-/// Runs the built binary with `args`.
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn")).args(args).output().expect("the symdyn binary runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// Asserts a failure with exit code 1 whose stderr contains every one of `words`.
-fn assert_fails_with(out: &Output, words: &[&str]) {
-    let err = stderr(out);
-    assert_eq!(out.status.code(), Some(1), "exit code; stderr:\n{err}");
-    for word in words {
-        assert!(err.contains(word), "stderr should contain `{word}`, got:\n{err}");
-    }
-    assert!(!err.contains("panicked"), "no panic expected, got:\n{err}");
-}
-
-/// A directory of its own under the system temp dir, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> TempDir {
-        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
-        let dir = std::env::temp_dir().join(format!("symdyn-identify-{tag}-{}-{nanos}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("create temp dir");
-        TempDir(dir)
-    }
-
-    fn file(&self, name: &str) -> String {
-        self.0.join(name).to_str().expect("temp path is UTF-8").to_string()
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod command;
+use command::{TempDir, assert_fails_with, stderr, stdout, symdyn};
 
 /// The EMPS force model and motion of the test files.
 const EMPS_TRUTH: [f64; 4] = [95.0, 200.0, 20.0, -3.0];
