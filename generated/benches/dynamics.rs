@@ -6,8 +6,8 @@ use generated::{Panda, Puma560};
 use nalgebra::DMatrix;
 use std::hint::black_box;
 use symdyn::dynamics::rnea::Workspace;
-use symdyn_model::RobotModel;
 use symdyn::robot::Robot;
+use symdyn_model::RobotModel;
 
 fn bench_robot<const N: usize, const B: usize>(c: &mut Criterion, name: &str, model: &impl RobotModel<N, B>) {
     let (robot, _) = Robot::load(name, None, None).expect("built-in robot");
