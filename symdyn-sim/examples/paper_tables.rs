@@ -11,13 +11,20 @@
 //! the paper's PUMA had other data (Tarn et al.) and no Coulomb friction, so only its accuracies compare, and
 //! where a group is one of ours only without products of inertia it is marked "in S". Also printed: the paper's own
 //! law (fixed `Γ`, plain PI current loops) on the same plant and motion.
+//!
+//! After the two tables, the paper's procedure beyond them: the 6-DOF PUMA 560 (58 base parameters) by the multistep
+//! procedure (the arm with the wrist held, then the whole robot from the arm's estimates; 60 s each), and a 2 kg
+//! payload on its last link identified with the robot's parameters frozen (60 s).
 
 use std::time::Instant;
 
-use generated::{Puma5603Dof, Scara};
+use generated::{Puma560, Puma5603Dof, Scara};
 use symdyn_control::RobotModel;
 use symdyn_sim::Drive;
-use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, SIGNIFICANT_TORQUE_SHARE};
+use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, Payload, SIGNIFICANT_TORQUE_SHARE};
+
+/// The PUMA 560's gear ratios (robots/descriptions/puma560.toml).
+const PUMA_GEAR: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
 
 /// Table 1, real and estimated, P1…P17.
 const TABLE1_REAL: [f64; 17] = [
@@ -206,6 +213,90 @@ fn run_both<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     Ok(())
 }
 
+/// Our table alone: real, estimated, the paper's accuracy and the judged error, then the worst, the tracking and the
+/// saturation.
+fn short_table<const N: usize>(report: &ConvergenceReport<N>, joints: &[&str; N]) {
+    println!("{:<6} {:>12} {:>12} {:>9} {:>8}", "ours", "real", "estimated", "accuracy", "judged");
+    for p in &report.parameters {
+        println!(
+            "{:<6} {:>12.5} {:>12.5} {:>9} {:>7.2}%",
+            p.name,
+            p.real,
+            p.estimated,
+            percent(p.accuracy_percent),
+            100.0 * p.judged_error
+        );
+    }
+    summary(report, joints);
+}
+
+/// The worst judged error, the tracking errors and the saturation count.
+fn summary<const N: usize>(report: &ConvergenceReport<N>, joints: &[&str; N]) {
+    let (name, worst) = report.worst().unwrap_or(("", 0.0));
+    println!("worst judged error {name} {:.2} %", 100.0 * worst);
+    let max = report.max_tracking_error.iter().zip(joints).map(|(e, j)| format!("{j} {e:.2e}")).collect::<Vec<_>>();
+    let last = report.final_tracking_error.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>();
+    println!("max tracking error: {} (last tenth of the run: {})", max.join(", "), last.join(", "));
+    println!("saturated samples: {}", report.saturated_samples);
+}
+
+/// The 6-DOF PUMA by the paper's multistep procedure: step 1 the arm (the 3-DOF model, whose link 3 carries the
+/// locked wrist) on the 6-DOF plant with the wrist held at 0, step 2 the whole robot from step 1's estimates.
+fn multistep() -> Result<(), Box<dyn std::error::Error>> {
+    let arm = ConvergenceConfig::defaults(&Puma5603Dof, 0.001, [PUMA_GEAR[0], PUMA_GEAR[1], PUMA_GEAR[2]]);
+    let full = ConvergenceConfig::defaults(&Puma560, 0.001, PUMA_GEAR);
+    println!(
+        "== PUMA 560 6-DOF, the multistep procedure: Ts = {} s, initial estimates {} × true, {} s + {} s simulated",
+        full.sample_period, full.scale, arm.duration, full.duration
+    );
+    let started = Instant::now();
+    let r = convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &[0.0; 3], &mut |_| {})?;
+    let wall = started.elapsed().as_secs_f64();
+    println!("step 1, the arm with the wrist held:");
+    summary(&r.arm, &Puma5603Dof.joint_names());
+    println!("lock map (the arm's 25 base parameters from the robot's 58): fit residual {:.1e}", r.map.residual);
+    println!("step 2, the whole robot from step 1's estimates:");
+    short_table(&r.full, &Puma560.joint_names());
+    let simulated = arm.duration + full.duration;
+    println!("wall time {wall:.1} s ({:.0}× real time)\n", simulated / wall);
+    Ok(())
+}
+
+/// A known load on the PUMA's last link, the robot's parameters frozen, only the load's tuned and recovered.
+fn payload() -> Result<(), Box<dyn std::error::Error>> {
+    let config = ConvergenceConfig::defaults(&Puma560, 0.001, PUMA_GEAR);
+    let load = Payload { mass: 2.0, com: [0.02, -0.01, 0.08], inertia: [0.004, 0.005, 0.003, 0.0, 0.0, 0.0] };
+    println!(
+        "== PUMA 560 payload on link 6, the robot frozen: {} kg at {:?} m, Ts = {} s, initial estimates the robot's + \
+         {} × the load's contribution, {} s simulated",
+        load.mass, load.com, config.sample_period, config.scale, config.duration
+    );
+    let started = Instant::now();
+    let r = convergence::run_payload(Puma560, &config, &load, &mut |_| {})?;
+    let wall = started.elapsed().as_secs_f64();
+    println!("{:<6} {:>12} {:>12} {:>9} {:>12}", "load", "real", "estimated", "accuracy", "identifiable");
+    for l in &r.load {
+        let accuracy = percent(convergence::accuracy_percent(l.real, l.estimated));
+        let identifiable = if l.identifiable { "yes" } else { "no" };
+        println!("{:<6} {:>12.6} {:>12.6} {:>9} {:>12}", l.name, l.real, l.estimated, accuracy, identifiable);
+    }
+    let tuned = r.tuned.iter().map(|&i| &r.run.parameters[i]);
+    let (name, worst) = tuned.map(|p| (p.name, p.judged_error)).fold(("", 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    println!(
+        "{} base parameters tuned (worst judged error {name} {:.2} %), {} frozen (largest drift {:.1e}); {} \
+         independent load combinations seen",
+        r.tuned.len(),
+        100.0 * worst,
+        r.run.parameters.len() - r.tuned.len(),
+        r.frozen_drift,
+        r.identifiable_combinations
+    );
+    let max = r.run.max_tracking_error.iter().map(|e| format!("{e:.2e}")).collect::<Vec<_>>();
+    println!("max tracking error: {}; saturated samples: {}", max.join(", "), r.run.saturated_samples);
+    println!("wall time {wall:.1} s ({:.0}× real time)", config.duration / wall);
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gear = Scara.velocity_limits().map(Drive::default_gear);
     run_both(
@@ -219,10 +310,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     run_both(
         "Table 2, PUMA 560 3-DOF",
         Puma5603Dof,
-        ConvergenceConfig::defaults(&Puma5603Dof, 0.001, [-62.6111, 107.815, -53.7063]),
+        ConvergenceConfig::defaults(&Puma5603Dof, 0.001, [PUMA_GEAR[0], PUMA_GEAR[1], PUMA_GEAR[2]]),
         &puma_correspondences(),
         &TABLE2_REAL,
         &TABLE2_ESTIMATED,
     )?;
+    multistep()?;
+    payload()?;
     Ok(())
 }

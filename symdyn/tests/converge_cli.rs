@@ -1,32 +1,13 @@
 //! `symdyn converge` run as a user runs it, on short runs (the convergence targets themselves are checked by the
-//! release tests of symdyn-sim): the exact `--json` object, the table, the figures and the signal log, and bad input
-//! ending with exit code 1 and a message naming the problem.
+//! release tests of symdyn-sim): the exact `--json` object, the table, the figures and the signal log, the same for
+//! `--multistep` and `--payload`, and bad input ending with exit code 1 (2 for usage errors) and a message naming the
+//! problem.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-/// Runs the built binary with `args`.
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn")).args(args).output().expect("the symdyn binary runs")
-}
-
-fn stdout(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// Asserts a failure with exit code 1 whose stderr contains every one of `words`.
-fn assert_fails_with(out: &Output, words: &[&str]) {
-    let err = stderr(out);
-    assert_eq!(out.status.code(), Some(1), "exit code; stderr:\n{err}");
-    for word in words {
-        assert!(err.contains(word), "stderr should contain `{word}`, got:\n{err}");
-    }
-    assert!(!err.contains("panicked"), "no panic expected, got:\n{err}");
-}
+mod command;
+use command::{assert_fails_with, stderr, stdout, symdyn};
 
 /// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -36,23 +17,21 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-#[test]
-fn json_is_exactly_the_documented_object() {
-    let out = symdyn(&["converge", "scara", "--duration", "0.5", "--json"]);
-    assert!(out.status.success(), "converge failed:\n{}", stderr(&out));
-    let text = stdout(&out);
+/// Parses stdout as exactly one JSON value and checks that it is the documented object for `robot` with `joints`
+/// tracking errors and `seconds` simulated, its rows exactly `name, real, estimated, accuracy_percent` with the
+/// paper's accuracy; returns the rows.
+fn documented_object(out: &Output, robot: &str, joints: usize, seconds: f64) -> Vec<serde_json::Value> {
+    assert!(out.status.success(), "converge failed:\n{}", stderr(out));
+    let text = stdout(out);
     let value: serde_json::Value =
         serde_json::from_str(&text).unwrap_or_else(|e| panic!("stdout is not one JSON value ({e}):\n{text}"));
     let object = value.as_object().expect("an object");
     let mut keys: Vec<&str> = object.keys().map(String::as_str).collect();
     keys.sort_unstable();
     assert_eq!(keys, ["max_tracking_error", "parameters", "robot", "saturated_samples", "simulated_seconds"]);
-    assert_eq!(value["robot"], "scara");
-    let parameters = value["parameters"].as_array().expect("parameters");
-    // The SCARA's 15 base parameters, in the model's order.
-    assert_eq!(parameters.len(), 15, "{value}");
-    assert_eq!(parameters[0]["name"], "ZZR1");
-    for p in parameters {
+    assert_eq!(value["robot"], robot);
+    let parameters = value["parameters"].as_array().expect("parameters").clone();
+    for p in &parameters {
         let mut keys: Vec<&str> = p.as_object().expect("row").keys().map(String::as_str).collect();
         keys.sort_unstable();
         assert_eq!(keys, ["accuracy_percent", "estimated", "name", "real"]);
@@ -62,10 +41,24 @@ fn json_is_exactly_the_documented_object() {
             None => assert!(real == 0.0 || estimated == 0.0, "accuracy null only where a value is 0: {p}"),
         }
     }
-    assert_eq!(value["max_tracking_error"].as_array().map(Vec::len), Some(4));
-    let seconds = value["simulated_seconds"].as_f64().unwrap();
-    assert!((seconds - 0.5).abs() < 0.006, "simulated {seconds} s, want 0.5");
+    assert_eq!(value["max_tracking_error"].as_array().map(Vec::len), Some(joints), "{value}");
+    let got = value["simulated_seconds"].as_f64().unwrap();
+    assert!((got - seconds).abs() < 0.006, "simulated {got} s, want {seconds}");
     assert!(value["saturated_samples"].as_u64().is_some());
+    parameters
+}
+
+/// The names of the rows.
+fn names(rows: &[serde_json::Value]) -> Vec<&str> {
+    rows.iter().map(|p| p["name"].as_str().expect("a name")).collect()
+}
+
+#[test]
+fn json_is_exactly_the_documented_object() {
+    let rows = documented_object(&symdyn(&["converge", "scara", "--duration", "0.5", "--json"]), "scara", 4, 0.5);
+    // The SCARA's 15 base parameters, in the model's order.
+    assert_eq!(rows.len(), 15, "{rows:?}");
+    assert_eq!(rows[0]["name"], "ZZR1");
 }
 
 #[test]
@@ -100,6 +93,169 @@ fn the_table_figures_and_log_are_written() {
     // One row per sampling instant of 1 ms over 0.2 s, both ends included.
     assert_eq!(csv.lines().count() - 1, 201, "rows");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn multistep_json_is_the_documented_object_of_the_6dof_run() {
+    let out = symdyn(&["converge", "puma560", "--multistep", "--duration", "0.1", "--json"]);
+    // --duration is per step: the 6-DOF run lasts 0.1 s.
+    let rows = documented_object(&out, "puma560", 6, 0.1);
+    // The 6-DOF PUMA's 58 base parameters, in the model's order: link parameters, then the drives' terms.
+    assert_eq!(rows.len(), 58, "{:?}", names(&rows));
+    let got = names(&rows);
+    assert_eq!((got[0], got[36], got[57]), ("ZZR1", "FV1", "FO6"), "{got:?}");
+}
+
+#[test]
+fn multistep_prints_both_steps_and_draws_and_logs_both() {
+    let dir = scratch("multistep");
+    let (plots, log) = (dir.join("plots"), dir.join("run.csv"));
+    let out = symdyn(&[
+        "converge",
+        "puma560",
+        "--multistep",
+        "--duration",
+        "0.05",
+        "--plot",
+        plots.to_str().unwrap(),
+        "--plot-format",
+        "svg",
+        "--log",
+        log.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "converge failed:\n{}", stderr(&out));
+    let text = stdout(&out);
+    for word in
+        ["step 1: puma560_3dof", "lock map", "step 2", "robot: puma560 ", "FO6", "saturated samples", "wall time"]
+    {
+        assert!(text.contains(word), "the report should contain `{word}`:\n{text}");
+    }
+    // The 3-DOF model is the 6-DOF one with the wrist locked: the map fits to rounding.
+    let residual: f64 = text
+        .split("largest residual ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no residual in:\n{text}"));
+    assert!(residual < 1e-12, "lock map residual {residual}, want < 1e-12");
+    for step in ["step1_", "step2_"] {
+        for figure in ["path", "error", "control", "parameters"] {
+            let file = plots.join(format!("{step}{figure}.svg"));
+            let svg = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+            assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{} is not an SVG", file.display());
+        }
+    }
+    // Step 2's log under the given name with six joints, step 1's beside it with three; 51 instants of 1 ms each.
+    for (file, joints) in [(log.clone(), 6), (dir.join("step1_run.csv"), 3)] {
+        let csv = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let header = csv.lines().next().expect("a header");
+        let has = |j: usize| header.split(',').any(|c| c == format!("q{j}"));
+        assert!(has(joints) && !has(joints + 1), "{}: want joints q1..q{joints}: {header}", file.display());
+        assert_eq!(csv.lines().count() - 1, 51, "{}: rows", file.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn payload_json_has_the_loads_rows() {
+    let out = symdyn(&[
+        "converge",
+        "puma560",
+        "--payload",
+        "2,0.02,-0.01,0.08",
+        "--payload-inertia",
+        "0.004,0.0001,0,0.005,0,0.003",
+        "--duration",
+        "0.1",
+        "--json",
+    ]);
+    let rows = documented_object(&out, "puma560", 6, 0.1);
+    assert_eq!(names(&rows), ["XX6", "XY6", "XZ6", "YY6", "YZ6", "ZZ6", "MX6", "MY6", "MZ6", "M6"]);
+    // The real values: the load's parameters about the link frame's origin (parallel axes), computed here by hand.
+    let (m, [x, y, z]) = (2.0, [0.02, -0.01, 0.08]);
+    let want = [
+        0.004 + m * (y * y + z * z),
+        0.0001 - m * x * y,
+        -m * x * z,
+        0.005 + m * (x * x + z * z),
+        -m * y * z,
+        0.003 + m * (x * x + y * y),
+        m * x,
+        m * y,
+        m * z,
+        m,
+    ];
+    for (row, want) in rows.iter().zip(want) {
+        let got = row["real"].as_f64().unwrap();
+        assert!((got - want).abs() <= 1e-12, "{}: real {got}, want {want}", row["name"]);
+    }
+}
+
+#[test]
+fn payload_prints_the_load_table_and_draws_the_tuned_parameters() {
+    let dir = scratch("payload");
+    let (plots, log) = (dir.join("plots"), dir.join("run.csv"));
+    let out = symdyn(&[
+        "converge",
+        "scara",
+        "--payload",
+        "1.5",
+        "--duration",
+        "0.1",
+        "--plot",
+        plots.to_str().unwrap(),
+        "--plot-format",
+        "svg",
+        "--log",
+        log.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "converge failed:\n{}", stderr(&out));
+    let text = stdout(&out);
+    for word in ["payload identification on link 4", "solid sphere", "identifiable", "frozen parameters", "saturated"] {
+        assert!(text.contains(word), "the report should contain `{word}`:\n{text}");
+    }
+    // The default inertia, 2/5 m r² with r = 5 cm, is the load's XX4 (its centre of mass at the origin).
+    let xx4 = text.lines().find(|l| l.starts_with("XX4 ")).unwrap_or_else(|| panic!("no XX4 row:\n{text}"));
+    let real: f64 = xx4.split_whitespace().nth(1).and_then(|v| v.parse().ok()).expect("a real value");
+    assert!((real - 0.4 * 1.5 * 0.05 * 0.05).abs() < 1e-6, "XX4 real {real}, want 0.0015");
+    // The SCARA's last link: only the planar combinations are seen; XX4 moves no base parameter.
+    assert!(xx4.trim_end().ends_with("no"), "XX4 is not identifiable on the SCARA: {xx4}");
+    let svg = std::fs::read_to_string(plots.join("parameters.svg")).expect("the parameter figure");
+    // The load changes MR3 (M3 + M4), ZZ4, MX4 and MY4 (true values 0: drawn as themselves).
+    assert!(svg.contains("MR3 / real") && svg.contains("ZZ4 / real"), "the load changes MR3 and ZZ4");
+    assert!(!svg.contains("FV1 / real"), "a frozen parameter (FV1) is not drawn");
+    let csv = std::fs::read_to_string(&log).expect("the log");
+    // One row per sampling instant of 5 ms over 0.1 s, both ends included.
+    assert_eq!(csv.lines().count() - 1, 21, "rows");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_multistep_and_payload_input_names_the_problem() {
+    assert_fails_with(
+        &symdyn(&["converge", "scara", "--multistep"]),
+        &["--multistep runs puma560 only", "puma560_3dof", "`scara`"],
+    );
+    let payload = |value: &str| symdyn(&["converge", "scara", "--payload", value, "--duration", "0.1"]);
+    assert_fails_with(&payload("-1"), &["--payload", "mass must be positive", "-1"]);
+    assert_fails_with(&payload("1,2"), &["--payload has 2 values", "MASS,CX,CY,CZ"]);
+    assert_fails_with(&payload("1,0,nan,0"), &["--payload", "not a finite number (entry 3)"]);
+    assert_fails_with(&payload("1,x"), &["--payload", "`x` is not a number (entry 2)"]);
+    let inertia = |value: &str| symdyn(&["converge", "scara", "--payload", "1", "--payload-inertia", value]);
+    assert_fails_with(&inertia("0.1,0,0"), &["--payload-inertia has 3 values", "IXX,IXY,IXZ,IYY,IYZ,IZZ"]);
+    assert_fails_with(&inertia("0.3,0,0,0.1,0,0.1"), &["--payload-inertia", "not the inertia of a body"]);
+    assert_fails_with(&inertia("0.1,0,0,-0.1,0,0.1"), &["--payload-inertia", "not the inertia of a body"]);
+    // Usage errors: clap's exit code 2, naming the flags.
+    for args in [
+        &["converge", "puma560", "--multistep", "--payload", "1"][..],
+        &["converge", "scara", "--payload", "1", "--strategy", "s.toml"],
+        &["converge", "scara", "--payload-inertia", "0.1,0,0,0.1,0,0.1"],
+    ] {
+        let out = symdyn(args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: a usage error: {err}");
+        assert!(err.contains("--payload"), "{args:?}: {err}");
+    }
 }
 
 #[test]

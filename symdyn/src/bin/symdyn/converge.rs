@@ -3,19 +3,27 @@
 //! runs under Slotine–Li control whose estimates start at `scale` × the true base parameters; the command prints the
 //! paper-style table (real, estimated, accuracy = 100·real/estimated), the largest tracking error per joint and the
 //! number of saturated samples, and draws the paper's figures (path, error, controller output, parameter histories).
+//!
+//! Two procedures of the paper beyond the single run: `--multistep` (the 6-DOF PUMA 560 in two steps, the arm with
+//! the wrist held first, then the whole robot from the arm's estimates mapped onto its parameters;
+//! `symdyn_sim::convergence::multistep`) and `--payload` (a known load on the last link, the robot's parameters
+//! frozen and only the load's tuned and recovered; `symdyn_sim::convergence::payload`). Step 1's plant is the
+//! 6-DOF robot with its wrist held at rest at 0: the arm model with the true parameters `A β` of the 6-DOF robot
+//! (`A` the fitted lock map), which are exactly the arm joints' dynamics of the held robot.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
+use generated::{Puma560, Puma5603Dof};
 use serde::Serialize;
 use symdyn_control::Strategy;
 use symdyn_model::RobotModel;
 use symdyn_sim::Drive;
-use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport};
+use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, MultistepReport, Payload, PayloadReport};
 
-use crate::args::RobotArgs;
+use crate::args::{RobotArgs, parse_list};
 use crate::models::{self, ModelVisitor};
 use crate::plot::{self, Chart, Line};
 
@@ -37,29 +45,63 @@ pub struct ConvergeArgs {
     /// Controller sampling period in seconds (default: 0.005 for scara, 0.001 otherwise, as in the paper).
     #[arg(long, value_name = "SECONDS", value_parser = crate::d2c::parse_period)]
     pub ts: Option<f64>,
-    /// Initial estimates = SCALE × the true base parameters (the paper: 5, "scaled up by 500 %").
+    /// Initial estimates = SCALE × the true base parameters (the paper: 5, "scaled up by 500 %"); with --payload,
+    /// the robot's values plus SCALE × the load's contribution.
     #[arg(long, default_value_t = 5.0, value_name = "SCALE", value_parser = positive)]
     pub scale: f64,
-    /// Simulated seconds (default: the tuned length for the robot).
+    /// Simulated seconds (default: the tuned length for the robot, 60 s); with --multistep, per step (each of the two
+    /// runs lasts S seconds).
     #[arg(long, value_name = "S", value_parser = positive)]
     pub duration: Option<f64>,
     /// A tuning strategy (TOML; see the symdyn_control::strategy docs); default: derived from the parameter graph.
     #[arg(long, value_name = "FILE")]
     pub strategy: Option<PathBuf>,
+    /// The paper's multistep procedure, puma560 only: step 1 tunes the arm (the compiled 3-DOF model, puma560_3dof,
+    /// whose link 3 carries the locked wrist) on the 6-DOF plant with the wrist held at 0; step 2 tunes the whole
+    /// robot from step 1's estimates mapped onto its 58 base parameters (the wrist's from SCALE × true). Prints both
+    /// tables and the map's fit residual; --json gives the 6-DOF run. Each step runs the default strategy (not with
+    /// --strategy).
+    #[arg(long, conflicts_with_all = ["strategy", "payload"])]
+    pub multistep: bool,
+    /// Payload identification: a known load on the last link, MASS in kg and optionally its centre of mass CX,CY,CZ
+    /// in m in the last link's frame (default 0,0,0). The robot's base parameters are frozen at their values, those
+    /// the load changes are tuned and the load's ten parameters recovered from them. The load's inertia about its
+    /// centre of mass: --payload-inertia, default that of a solid sphere of radius 5 cm (2/5 · MASS · 0.05² on each
+    /// axis). The strategy is that split (not with --strategy).
+    #[arg(long, value_name = "MASS[,CX,CY,CZ]", allow_hyphen_values = true, conflicts_with = "strategy")]
+    pub payload: Option<String>,
+    /// The --payload's inertia about its centre of mass, axes of the last link's frame, in kg m²:
+    /// IXX,IXY,IXZ,IYY,IYZ,IZZ (products as tensor entries); it must be a body's (positive semi-definite, each
+    /// principal moment at most the sum of the other two).
+    #[arg(long, value_name = "IXX,IXY,IXZ,IYY,IYZ,IZZ", allow_hyphen_values = true, requires = "payload")]
+    pub payload_inertia: Option<String>,
     /// Draw the figures into this directory (created if missing): path.png, error.png, control.png,
-    /// parameters.png.
+    /// parameters.png; with --multistep both steps', as step1_*.png and step2_*.png; with --payload the parameter
+    /// histories are those of the tuned parameters.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// The image format of --plot.
     #[arg(long, value_enum, default_value_t = ImageFormat::Png)]
     pub plot_format: ImageFormat,
-    /// Write every logged signal at every sampling instant to this CSV file.
+    /// Write every logged signal at every sampling instant to this CSV file; with --multistep step 2's, and step 1's
+    /// to step1_FILE.csv in the same directory.
     #[arg(long, value_name = "FILE.csv")]
     pub log: Option<PathBuf>,
-    /// Print exactly one JSON object instead of the tables.
+    /// Print exactly one JSON object instead of the tables (with --multistep: of the 6-DOF run; with --payload: the
+    /// load's parameters as `parameters`).
     #[arg(long)]
     pub json: bool,
 }
+
+/// The radius of the solid sphere whose inertia a `--payload` has unless `--payload-inertia` is given (m).
+const PAYLOAD_SPHERE_RADIUS: f64 = 0.05;
+
+/// The robot `--multistep` runs (its arm with the wrist locked is the compiled `puma560_3dof`).
+const MULTISTEP_ROBOT: &str = "puma560";
+
+/// The wrist joints' positions while step 1 of `--multistep` runs (rad): those at which `puma560_3dof` lumps the
+/// wrist into link 3.
+const MULTISTEP_WRIST: [f64; 3] = [0.0; 3];
 
 /// A number > 0.
 fn positive(text: &str) -> Result<f64, String> {
@@ -68,6 +110,63 @@ fn positive(text: &str) -> Result<f64, String> {
         Ok(v) => Err(format!("must be a positive number, got {v}")),
         Err(_) => Err(format!("`{text}` is not a number")),
     }
+}
+
+/// The load of `--payload MASS[,CX,CY,CZ]` and `--payload-inertia IXX,IXY,IXZ,IYY,IYZ,IZZ`; every error names the
+/// flag.
+fn parse_payload(payload: &str, inertia: Option<&str>) -> Result<Payload> {
+    let values = parse_list("--payload", payload)?;
+    let (mass, com) = match values.as_slice() {
+        [m] => (*m, [0.0; 3]),
+        [m, x, y, z] => (*m, [*x, *y, *z]),
+        other => bail!(
+            "--payload has {} values: give MASS (kg) or MASS,CX,CY,CZ (kg, then the centre of mass in m)",
+            other.len()
+        ),
+    };
+    if mass <= 0.0 {
+        bail!("--payload: the mass must be positive (kg), got {mass}");
+    }
+    let inertia = match inertia {
+        None => {
+            let i = 0.4 * mass * PAYLOAD_SPHERE_RADIUS * PAYLOAD_SPHERE_RADIUS;
+            [i, i, i, 0.0, 0.0, 0.0]
+        }
+        Some(text) => {
+            let v = parse_list("--payload-inertia", text)?;
+            let [ixx, ixy, ixz, iyy, iyz, izz] = v.as_slice().try_into().map_err(|_| {
+                anyhow::anyhow!(
+                    "--payload-inertia has {} values: give the six IXX,IXY,IXZ,IYY,IYZ,IZZ (kg m²)",
+                    v.len()
+                )
+            })?;
+            // A body's inertia about its centre of mass is I = tr(Σ)·1 − Σ with Σ = ∫ r rᵀ dm positive
+            // semi-definite; so Σ = tr(I)/2·1 − I must be, which also gives I ⪰ 0 and the triangle inequalities.
+            let half = 0.5 * (ixx + iyy + izz);
+            let (sxx, syy, szz) = (half - ixx, half - iyy, half - izz);
+            let (sxy, sxz, syz) = (-ixy, -ixz, -iyz);
+            // The leading and other principal minors of Σ, each with its degree (for a tolerance of its size).
+            let minors = [
+                (sxx, 1),
+                (syy, 1),
+                (szz, 1),
+                (sxx * syy - sxy * sxy, 2),
+                (sxx * szz - sxz * sxz, 2),
+                (syy * szz - syz * syz, 2),
+                (sxx * (syy * szz - syz * syz) - sxy * (sxy * szz - syz * sxz) + sxz * (sxy * syz - syy * sxz), 3),
+            ];
+            let size = half.abs().max(f64::MIN_POSITIVE);
+            let negative = minors.iter().any(|&(m, degree)| m < -1e-12 * size.powi(degree));
+            if negative {
+                bail!(
+                    "--payload-inertia {text} is not the inertia of a body about its centre of mass: it must be \
+                     positive semi-definite with each principal moment at most the sum of the other two"
+                );
+            }
+            [ixx, iyy, izz, ixy, ixz, iyz]
+        }
+    };
+    Ok(Payload { mass, com, inertia })
 }
 
 /// One row of `--json`'s `parameters`.
@@ -89,9 +188,45 @@ struct ConvergeJson {
     simulated_seconds: f64,
 }
 
+impl ConvergeJson {
+    /// The object of a run with its table rows `parameters`.
+    fn of<const N: usize>(report: &ConvergenceReport<N>, parameters: Vec<ParameterJson>) -> Self {
+        ConvergeJson {
+            robot: report.robot.to_string(),
+            parameters,
+            max_tracking_error: report.max_tracking_error.to_vec(),
+            saturated_samples: report.saturated_samples,
+            simulated_seconds: report.simulated_seconds,
+        }
+    }
+
+    /// The object of a run with the base parameters as its rows.
+    fn of_run<const N: usize>(report: &ConvergenceReport<N>) -> Self {
+        let parameters = report
+            .parameters
+            .iter()
+            .map(|p| ParameterJson {
+                name: p.name.to_string(),
+                real: p.real,
+                estimated: p.estimated,
+                accuracy_percent: p.accuracy_percent,
+            })
+            .collect();
+        Self::of(report, parameters)
+    }
+}
+
 /// Runs `symdyn converge`.
 pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
     // Everything that can be wrong with the input is checked before the (long) run.
+    if args.multistep && args.robot != MULTISTEP_ROBOT {
+        bail!(
+            "--multistep runs {MULTISTEP_ROBOT} only: its step 1 needs a compiled model of the arm with the wrist \
+             locked (puma560_3dof for {MULTISTEP_ROBOT}), and `{}` has none",
+            args.robot
+        );
+    }
+    let payload = args.payload.as_deref().map(|p| parse_payload(p, args.payload_inertia.as_deref())).transpose()?;
     let robot = RobotArgs { robot: args.robot.clone(), base: None, tip: None }.load()?;
     let strategy_text = match &args.strategy {
         Some(path) => Some((
@@ -110,9 +245,12 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         .map(|j| j.drive.gear_ratio.unwrap_or_else(|| Drive::default_gear(j.limits.velocity)))
         .collect();
     let ts = args.ts.unwrap_or(if robot.name == "scara" { 0.005 } else { 0.001 });
-    let visitor = Converge { args, ts, gear, strategy_text };
     let started = Instant::now();
-    let outcome = models::visit(&args.robot, visitor)?;
+    let outcome = if args.multistep {
+        multistep(args, ts, &gear)?
+    } else {
+        models::visit(&args.robot, Converge { args, ts, gear, strategy_text, payload })?
+    };
     let elapsed = started.elapsed().as_secs_f64();
 
     if args.json {
@@ -120,7 +258,7 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         writeln!(out)?;
     } else {
         write!(out, "{}", outcome.text)?;
-        writeln!(out, "wall time: {elapsed:.1} s ({:.0}× real time)", outcome.json.simulated_seconds / elapsed)?;
+        writeln!(out, "wall time: {elapsed:.1} s ({:.0}× real time)", outcome.simulated_seconds / elapsed)?;
     }
     Ok(())
 }
@@ -131,6 +269,8 @@ struct Outcome {
     json: ConvergeJson,
     /// The printed report.
     text: String,
+    /// Simulated seconds over every run (both steps of `--multistep`).
+    simulated_seconds: f64,
 }
 
 /// The run, generic over the compiled model.
@@ -139,6 +279,7 @@ struct Converge<'a> {
     ts: f64,
     gear: Vec<f64>,
     strategy_text: Option<(String, String)>,
+    payload: Option<Payload>,
 }
 
 impl ModelVisitor for Converge<'_> {
@@ -159,6 +300,9 @@ impl ModelVisitor for Converge<'_> {
             let strategy = Strategy::for_model(text, &model).with_context(|| format!("--strategy {file}"))?;
             config.strategy = Some(strategy);
         }
+        if let Some(payload) = &self.payload {
+            return payload_run(self.args, model, &config, payload);
+        }
         let report = {
             let bar = progress_bar(config.duration, self.args.json);
             let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
@@ -170,27 +314,255 @@ impl ModelVisitor for Converge<'_> {
             report.log.save_csv(path).with_context(|| format!("cannot write --log {}", path.display()))?;
         }
         if let Some(dir) = &self.args.plot {
-            draw_figures(dir, self.args.plot_format, &model, &report, config.scale)?;
+            let all: Vec<usize> = (0..B).collect();
+            draw_figures(dir, "", self.args.plot_format, &model, &report, &all, config.scale)?;
         }
-        let json = ConvergeJson {
-            robot: report.robot.to_string(),
-            parameters: report
-                .parameters
-                .iter()
-                .map(|p| ParameterJson {
-                    name: p.name.to_string(),
-                    real: p.real,
-                    estimated: p.estimated,
-                    accuracy_percent: p.accuracy_percent,
-                })
-                .collect(),
-            max_tracking_error: report.max_tracking_error.to_vec(),
-            saturated_samples: report.saturated_samples,
-            simulated_seconds: report.simulated_seconds,
-        };
-        let text = table(&report, &model.joint_names(), &config);
-        Ok(Outcome { json, text })
+        let start = format!("initial estimates {} × true", config.scale);
+        let text = table(&report, &model.joint_names(), &config, &start);
+        Ok(Outcome { json: ConvergeJson::of_run(&report), text, simulated_seconds: report.simulated_seconds })
     }
+}
+
+/// `--multistep`: the two steps on the PUMA 560 (see [`ConvergeArgs::multistep`]).
+fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
+    let gear: [f64; 6] = gear.try_into().context("the description's joints and the 6-DOF model differ")?;
+    let mut arm = ConvergenceConfig::defaults(&Puma5603Dof, ts, [gear[0], gear[1], gear[2]]);
+    let mut full = ConvergenceConfig::defaults(&Puma560, ts, gear);
+    for scale in [&mut arm.scale, &mut full.scale] {
+        *scale = args.scale;
+    }
+    if let Some(duration) = args.duration {
+        (arm.duration, full.duration) = (duration, duration);
+    }
+    let report: MultistepReport<3, 25, 6, 58> = {
+        let bar = progress_bar(arm.duration + full.duration, args.json);
+        let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
+        let report = convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &MULTISTEP_WRIST, &mut progress);
+        bar.finish_and_clear();
+        report.context("the multistep run of `puma560` failed")?
+    };
+    if let Some(path) = &args.log {
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let first = path.with_file_name(format!("step1_{name}"));
+        report.arm.log.save_csv(&first).with_context(|| format!("cannot write --log {}", first.display()))?;
+        report.full.log.save_csv(path).with_context(|| format!("cannot write --log {}", path.display()))?;
+    }
+    if let Some(dir) = &args.plot {
+        let (arm_all, full_all): (Vec<usize>, Vec<usize>) = ((0..25).collect(), (0..58).collect());
+        draw_figures(dir, "step1_", args.plot_format, &Puma5603Dof, &report.arm, &arm_all, arm.scale)?;
+        draw_figures(dir, "step2_", args.plot_format, &Puma560, &report.full, &full_all, full.scale)?;
+    }
+    let text = multistep_text(&report, &arm, &full);
+    let simulated_seconds = report.arm.simulated_seconds + report.full.simulated_seconds;
+    Ok(Outcome { json: ConvergeJson::of_run(&report.full), text, simulated_seconds })
+}
+
+/// The report of `--multistep`: step 1's short table, the map, step 2's full table.
+fn multistep_text(
+    report: &MultistepReport<3, 25, 6, 58>,
+    arm: &ConvergenceConfig<3, 25>,
+    full: &ConvergenceConfig<6, 58>,
+) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "the multistep procedure on puma560: step 1 the arm with the wrist held at 0, step 2 the whole robot from \
+         step 1's estimates"
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "step 1: {} (the arm, the wrist lumped into link 3) on the 6-DOF plant with the wrist held — Ts = {} s, \
+         initial estimates {} × true, {} s simulated",
+        report.arm.robot, arm.sample_period, arm.scale, report.arm.simulated_seconds
+    );
+    let _ = write!(s, "{}", short_table(&report.arm, &Puma5603Dof.joint_names()));
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "lock map: the arm's 25 base parameters = A × the 6-DOF robot's 58 (wrist at 0, at rest), fitted by least \
+         squares; largest residual {:.1e} of the largest regressor entry",
+        report.map.residual
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(s, "step 2: the whole robot from step 1's values");
+    let start = format!(
+        "initial estimates: step 1's mapped onto the 6-DOF parameters, the smallest change of {} × true that agrees \
+         with them",
+        full.scale
+    );
+    let _ = write!(s, "{}", table(&report.full, &Puma560.joint_names(), full, &start));
+    s
+}
+
+/// Step 1's table of `--multistep`: the paper's columns and the judged error, the worst, the tracking and the
+/// saturation, one line each.
+fn short_table<const N: usize>(report: &ConvergenceReport<N>, joints: &[&str; N]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let width = report.parameters.iter().map(|p| p.name.len()).max().unwrap_or(4).max(9);
+    let _ = writeln!(
+        s,
+        "{:>3}  {:<width$}  {:>12}  {:>12}  {:>10}  {:>8}",
+        "P", "parameter", "real", "estimated", "accuracy", "judged"
+    );
+    for (k, p) in report.parameters.iter().enumerate() {
+        let accuracy = p.accuracy_percent.map_or("—".to_string(), |a| format!("{a:.1} %"));
+        let _ = writeln!(
+            s,
+            "{:>3}  {:<width$}  {:>12.6}  {:>12.6}  {:>10}  {:>6.2} %",
+            k + 1,
+            p.name,
+            p.real,
+            p.estimated,
+            accuracy,
+            100.0 * p.judged_error
+        );
+    }
+    if let Some((name, worst)) = report.worst() {
+        let _ = writeln!(s, "worst judged error: {:.2} % ({name})", 100.0 * worst);
+    }
+    let errors: Vec<String> =
+        joints.iter().zip(&report.max_tracking_error).map(|(j, e)| format!("{j} {e:.3e}")).collect();
+    let _ = writeln!(s, "max tracking error: {}", errors.join(", "));
+    let _ = writeln!(s, "saturated samples: {}", report.saturated_samples);
+    s
+}
+
+/// `--payload`: the load identified on `model`'s last link with the robot frozen.
+fn payload_run<M, const N: usize, const B: usize>(
+    args: &ConvergeArgs,
+    model: M,
+    config: &ConvergenceConfig<N, B>,
+    payload: &Payload,
+) -> Result<Outcome>
+where
+    M: RobotModel<N, B> + Clone,
+{
+    let report = {
+        let bar = progress_bar(config.duration, args.json);
+        let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
+        let report = convergence::run_payload(model.clone(), config, payload, &mut progress);
+        bar.finish_and_clear();
+        report.with_context(|| format!("the payload run of `{}` failed", model.name()))?
+    };
+    if let Some(path) = &args.log {
+        report.run.log.save_csv(path).with_context(|| format!("cannot write --log {}", path.display()))?;
+    }
+    if let Some(dir) = &args.plot {
+        draw_figures(dir, "", args.plot_format, &model, &report.run, &report.tuned, config.scale)?;
+    }
+    let rows = report
+        .load
+        .iter()
+        .map(|l| ParameterJson {
+            name: l.name.clone(),
+            real: l.real,
+            estimated: l.estimated,
+            accuracy_percent: convergence::accuracy_percent(l.real, l.estimated),
+        })
+        .collect();
+    let json = ConvergeJson::of(&report.run, rows);
+    let text = payload_table(&report, &model.joint_names(), config, payload, args.payload_inertia.is_some());
+    Ok(Outcome { json, text, simulated_seconds: report.run.simulated_seconds })
+}
+
+/// The report of `--payload`: the load's parameters (real, estimated, accuracy, identifiable), the tuned base
+/// parameters, the frozen ones' drift, tracking and saturation.
+fn payload_table<const N: usize, const B: usize>(
+    report: &PayloadReport<N>,
+    joints: &[&str; N],
+    config: &ConvergenceConfig<N, B>,
+    payload: &Payload,
+    inertia_given: bool,
+) -> String {
+    use std::fmt::Write as _;
+    let run = &report.run;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "robot: {} — payload identification on link {N}: the robot's base parameters frozen at their values, the {} \
+         the load changes tuned; Ts = {} s, initial estimates the robot's values + {} × the load's contribution, {} \
+         s simulated",
+        run.robot,
+        report.tuned.len(),
+        config.sample_period,
+        config.scale,
+        run.simulated_seconds
+    );
+    let [ixx, iyy, izz, ixy, ixz, iyz] = payload.inertia;
+    let [x, y, z] = payload.com;
+    let _ = writeln!(
+        s,
+        "load: {} kg, centre of mass ({x}, {y}, {z}) m in the link {N} frame, inertia about it IXX {ixx:.6}, IXY \
+         {ixy:.6}, IXZ {ixz:.6}, IYY {iyy:.6}, IYZ {iyz:.6}, IZZ {izz:.6} kg m²{}",
+        payload.mass,
+        if inertia_given { "" } else { " (a solid sphere of radius 5 cm)" }
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "the load's standard parameters about the link {N} frame's origin (XX = IXX + M (CY² + CZ²), XY = IXY − M CX \
+         CY, …, MX = M CX, …, M):"
+    );
+    let _ = writeln!(s, "{:<9}  {:>12}  {:>12}  {:>10}  identifiable", "load", "real", "estimated", "accuracy");
+    for l in &report.load {
+        let accuracy =
+            convergence::accuracy_percent(l.real, l.estimated).map_or("—".to_string(), |a| format!("{a:.1} %"));
+        let identifiable = if l.identifiable { "yes" } else { "no" };
+        let _ = writeln!(s, "{:<9}  {:>12.6}  {:>12.6}  {:>10}  {identifiable}", l.name, l.real, l.estimated, accuracy);
+    }
+    let _ = writeln!(
+        s,
+        "the base parameters see {} independent combination(s) of the load's {} parameters; identifiable: yes where \
+         they determine the parameter on its own, no where they see it only in combinations with others or not at \
+         all; estimated: the least-squares load of minimum norm; accuracy = 100 · real / estimated",
+        report.identifiable_combinations,
+        report.load.len()
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(s, "tuned base parameters (real: the robot's with the load):");
+    let width = report.tuned.iter().map(|&i| run.parameters[i].name.len()).max().unwrap_or(4).max(9);
+    let _ = writeln!(
+        s,
+        "{:<width$}  {:>14}  {:>14}  {:>10}  {:>8}",
+        "parameter", "real", "estimated", "accuracy", "judged"
+    );
+    for &i in &report.tuned {
+        let p = &run.parameters[i];
+        let accuracy = p.accuracy_percent.map_or("—".to_string(), |a| format!("{a:.1} %"));
+        let _ = writeln!(
+            s,
+            "{:<width$}  {:>14.6}  {:>14.6}  {:>10}  {:>6.2} %",
+            p.name,
+            p.real,
+            p.estimated,
+            accuracy,
+            100.0 * p.judged_error
+        );
+    }
+    let worst = report
+        .tuned
+        .iter()
+        .map(|&i| (run.parameters[i].name, run.parameters[i].judged_error))
+        .max_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((name, e)) = worst {
+        let _ = writeln!(s, "worst judged error of the tuned: {:.2} % ({name})", 100.0 * e);
+    }
+    let _ = writeln!(
+        s,
+        "frozen parameters ({}): largest change over the run {:.3e}",
+        B - report.tuned.len(),
+        report.frozen_drift
+    );
+    let _ = writeln!(s);
+    let _ = writeln!(s, "max tracking error per joint:");
+    for (name, e) in joints.iter().zip(&run.max_tracking_error) {
+        let _ = writeln!(s, "  {name:<6} {e:.3e}");
+    }
+    let _ = writeln!(s, "saturated samples: {}", run.saturated_samples);
+    s
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal, and with --json).
@@ -209,18 +581,19 @@ fn progress_bar(duration: f64, quiet: bool) -> indicatif::ProgressBar {
 
 /// The paper-style table and the summaries; beside the paper's columns, each parameter's share of the joint torque
 /// and its judged error (relative error where the parameter carries at least 1 % of a joint's torque, else its error's
-/// torque share over 1 %), the measure by which convergence is judged.
+/// torque share over 1 %), the measure by which convergence is judged; `start` says where the estimates started.
 fn table<const N: usize, const B: usize>(
     report: &ConvergenceReport<N>,
     joints: &[&str; N],
     config: &ConvergenceConfig<N, B>,
+    start: &str,
 ) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "robot: {} — Slotine–Li adaptive control, Ts = {} s, initial estimates {} × true, {} s simulated",
-        report.robot, config.sample_period, config.scale, report.simulated_seconds
+        "robot: {} — Slotine–Li adaptive control, Ts = {} s, {start}, {} s simulated",
+        report.robot, config.sample_period, report.simulated_seconds
     );
     let _ = writeln!(s);
     let width = report.parameters.iter().map(|p| p.name.len()).max().unwrap_or(4).max(9);
@@ -262,12 +635,15 @@ fn table<const N: usize, const B: usize>(
 }
 
 /// The paper's Figs 2–5: path (reference and actual per joint), tracking error, controller output (torque command
-/// and motor current), and parameter histories (each estimate over its true value).
+/// and motor current), and parameter histories (each estimate over its true value) of the base parameters `which`;
+/// the files' names start with `prefix`.
 fn draw_figures<M: RobotModel<N, B>, const N: usize, const B: usize>(
     dir: &Path,
+    prefix: &str,
     format: ImageFormat,
     model: &M,
     report: &ConvergenceReport<N>,
+    which: &[usize],
     scale: f64,
 ) -> Result<()> {
     let ext = match format {
@@ -313,7 +689,7 @@ fn draw_figures<M: RobotModel<N, B>, const N: usize, const B: usize>(
     // Parameter histories, one chart per link group of at most 6 parameters, each estimate over its true value
     // (1 = converged); parameters whose true value is 0 are drawn as the estimate itself.
     let mut parameters = Vec::new();
-    for chunk in (0..B).collect::<Vec<_>>().chunks(6) {
+    for chunk in which.iter().copied().filter(|&b| b < B).collect::<Vec<_>>().chunks(6) {
         let lines = chunk
             .iter()
             .map(|&b| {
@@ -345,11 +721,62 @@ fn draw_figures<M: RobotModel<N, B>, const N: usize, const B: usize>(
         ("parameters", "parameter histories", &parameters, 2),
     ];
     for (file, what, charts, columns) in figures {
-        let path = dir.join(format!("{file}.{ext}"));
+        let path = dir.join(format!("{prefix}{file}.{ext}"));
         plot::draw_charts(&path, &title(what), charts, columns)?;
     }
     if log.samples.is_empty() {
         bail!("the run logged no samples");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_payload;
+
+    /// The inertia about the centre of a box of sides `a, b, c` rotated by `angle` about z, as
+    /// `IXX,IXY,IXZ,IYY,IYZ,IZZ` (tensor entries), computed from the principal moments: `R diag(I) Rᵀ`.
+    fn rotated_box(mass: f64, [a, b, c]: [f64; 3], angle: f64) -> String {
+        let principal = [mass / 12.0 * (b * b + c * c), mass / 12.0 * (a * a + c * c), mass / 12.0 * (a * a + b * b)];
+        let (s, co) = angle.sin_cos();
+        let r = [[co, -s, 0.0], [s, co, 0.0], [0.0, 0.0, 1.0]];
+        let i = |p: usize, q: usize| (0..3).map(|k| r[p][k] * principal[k] * r[q][k]).sum::<f64>();
+        format!("{},{},{},{},{},{}", i(0, 0), i(0, 1), i(0, 2), i(1, 1), i(1, 2), i(2, 2))
+    }
+
+    #[test]
+    fn a_rotated_box_is_a_body_and_a_broken_triangle_is_not() {
+        let text = rotated_box(2.0, [0.1, 0.2, 0.3], 0.7);
+        let load = parse_payload("2,0.01,0,0.05", Some(&text)).expect("a box's inertia");
+        let want: Vec<f64> = text.split(',').map(|v| v.parse().unwrap()).collect();
+        // Payload keeps xx, yy, zz, xy, xz, yz.
+        let got = load.inertia;
+        let reordered = [want[0], want[3], want[5], want[1], want[2], want[4]];
+        assert_eq!(got, reordered, "got {got:?}, want {reordered:?}");
+        assert_eq!((load.mass, load.com), (2.0, [0.01, 0.0, 0.05]));
+        // A thin rod (one principal moment 0, the others equal) is the limiting body, still accepted.
+        assert!(parse_payload("1", Some("0,0,0,0.1,0,0.1")).is_ok());
+        // Principal moments (0.25, 0.1, 0.1) break 0.25 ≤ 0.1 + 0.1; a negative one breaks semi-definiteness.
+        for bad in ["0.25,0,0,0.1,0,0.1", "-0.01,0,0,0.1,0,0.1", "0.1,0.2,0,0.1,0,0.1"] {
+            let e = parse_payload("1", Some(bad)).expect_err(bad).to_string();
+            assert!(e.contains("--payload-inertia") && e.contains("not the inertia of a body"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_default_inertia_is_a_solid_sphere_of_five_centimetres() {
+        let load = parse_payload("3", None).expect("a mass alone");
+        let want = 0.4 * 3.0 * 0.05 * 0.05;
+        assert_eq!(load.inertia, [want, want, want, 0.0, 0.0, 0.0], "got {:?}", load.inertia);
+        assert_eq!(load.com, [0.0; 3]);
+        for (text, words) in [
+            ("0", "the mass must be positive"),
+            ("-2", "the mass must be positive"),
+            ("1,2", "--payload has 2 values"),
+            ("1,0,0,inf", "is not a finite number (entry 4)"),
+        ] {
+            let e = parse_payload(text, None).expect_err(text).to_string();
+            assert!(e.contains("--payload") && e.contains(words), "{text}: got {e}, want `{words}`");
+        }
+    }
 }
