@@ -705,7 +705,7 @@ fn draw_figures<M: RobotModel<N, B>, const N: usize, const B: usize>(
             })
             .collect();
         // The axis spans the initial ratio and a margin; a small parameter's wild excursions are drawn clipped.
-        let y_range = Some(-1.0f64.min(1.0 - scale)..(scale.max(1.0) + 1.0));
+        let y_range = Some((scale.min(0.0) - 1.0)..(scale.max(1.0) + 1.0));
         parameters.push(Chart {
             title: format!("estimates {}…", names[chunk[0]]),
             y_label: "estimate / real".into(),
