@@ -62,6 +62,17 @@ fn json_is_exactly_the_documented_object() {
 }
 
 #[test]
+fn the_velocity_can_come_from_the_encoder_and_that_changes_the_run() {
+    let exact = symdyn(&["converge", "scara", "--duration", "0.3", "--json"]);
+    let encoder = symdyn(&["converge", "scara", "--duration", "0.3", "--json", "--velocity-cutoff", "100"]);
+    let (exact, encoder) = (documented_object(&exact, "scara", 4, 0.3), documented_object(&encoder, "scara", 4, 0.3));
+    // The same run but for what the controller sees of the velocity: the estimates differ.
+    assert!(exact.iter().zip(&encoder).any(|(a, b)| a["estimated"] != b["estimated"]), "{exact:?}\n{encoder:?}");
+    let usage = symdyn(&["converge", "scara", "--velocity-cutoff", "0"]);
+    assert_eq!(usage.status.code(), Some(2), "a usage error: {}", stderr(&usage));
+}
+
+#[test]
 fn the_table_figures_and_log_are_written() {
     let dir = scratch("figures");
     let (plots, log) = (dir.join("plots"), dir.join("run.csv"));

@@ -20,8 +20,8 @@ use generated::{Puma560, Puma5603Dof};
 use serde::Serialize;
 use symdyn_control::Strategy;
 use symdyn_model::RobotModel;
-use symdyn_sim::Drive;
 use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, MultistepReport, Payload, PayloadReport};
+use symdyn_sim::{Drive, VelocityMeasurement};
 
 use crate::args::{RobotArgs, parse_list};
 use crate::models::{self, ModelVisitor};
@@ -91,6 +91,10 @@ pub struct ConvergeArgs {
     /// load's parameters as `parameters`).
     #[arg(long)]
     pub json: bool,
+    /// The controller's velocity from the encoder: the difference of successive encoder positions through a
+    /// first-order low-pass at HZ (default: the exact velocity, as from an ideal tachometer).
+    #[arg(long, value_name = "HZ", value_parser = positive)]
+    pub velocity_cutoff: Option<f64>,
 }
 
 /// The radius of the solid sphere whose inertia a `--payload` has unless `--payload-inertia` is given (m).
@@ -293,6 +297,7 @@ impl ModelVisitor for Converge<'_> {
             self.gear.as_slice().try_into().context("the description's joints and the model differ")?;
         let mut config = ConvergenceConfig::defaults(&model, self.ts, gear);
         config.scale = self.args.scale;
+        config.velocity = velocity_measurement(self.args, config.velocity);
         if let Some(duration) = self.args.duration {
             config.duration = duration;
         }
@@ -323,6 +328,11 @@ impl ModelVisitor for Converge<'_> {
     }
 }
 
+/// The velocity the controller sees: `--velocity-cutoff` chooses the filtered encoder difference, else `default`.
+fn velocity_measurement(args: &ConvergeArgs, default: VelocityMeasurement) -> VelocityMeasurement {
+    args.velocity_cutoff.map_or(default, |cutoff| VelocityMeasurement::FilteredDifference { cutoff })
+}
+
 /// `--multistep`: the two steps on the PUMA 560 (see [`ConvergeArgs::multistep`]).
 fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
     let gear: [f64; 6] = gear.try_into().context("the description's joints and the 6-DOF model differ")?;
@@ -331,6 +341,8 @@ fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
     for scale in [&mut arm.scale, &mut full.scale] {
         *scale = args.scale;
     }
+    arm.velocity = velocity_measurement(args, arm.velocity);
+    full.velocity = velocity_measurement(args, full.velocity);
     if let Some(duration) = args.duration {
         (arm.duration, full.duration) = (duration, duration);
     }
