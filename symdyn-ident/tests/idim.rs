@@ -12,12 +12,9 @@ use symdyn_ident::idim::{
 };
 use symdyn_model::RobotModel;
 
-/// A standard normal sample.
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
+#[path = "support/idim.rs"]
+mod support;
+use support::{assert_within_one_percent, gaussian};
 
 /// An optimized excitation of the 3-DOF PUMA (few iterations: debug builds run the tests).
 fn puma_excitation() -> FourierTrajectory<3> {
@@ -50,12 +47,7 @@ fn noise_free_data_give_the_base_parameters_within_one_percent() {
     let truth = model.nominal_base_parameters().to_vec();
     let record = simulate(&model, &layout, &truth, &trajectory, 200.0).expect("simulated");
     let id = identify(&model, &record, None, &IdentifyOptions::default()).expect("identified");
-    let largest = truth.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    for (i, name) in id.estimate.names.iter().enumerate() {
-        let (got, want) = (id.estimate.values[i], truth[i]);
-        let tol = 0.01 * want.abs() + 1e-6 * largest;
-        assert!((got - want).abs() <= tol, "{name}: got {got}, want {want} (tolerance {tol:e})");
-    }
+    assert_within_one_percent(&id.estimate.names, &id.estimate.values, &truth);
     let held_out = id.validation.as_ref().expect("the last 20 % are held out");
     assert!(held_out.relative_error_percent < 0.05, "held-out error {} %", held_out.relative_error_percent);
     assert!(id.estimate.relative_error_percent < 0.05, "estimation error {} %", id.estimate.relative_error_percent);

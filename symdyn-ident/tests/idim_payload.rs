@@ -6,35 +6,10 @@ use symdyn_ident::idim::payload::PAYLOAD_PARAMETERS;
 use symdyn_ident::idim::{
     ExcitationOptions, FrictionTerms, Layout, PayloadOptions, design_excitation, identify_payload, simulate,
 };
-use symdyn_model::RobotModel;
 
-/// A load of mass `m`, centre of mass `c` (last link frame) and diagonal inertia `i_c` about its centre of mass,
-/// as standard parameters about the frame origin (parallel axes).
-fn load(m: f64, c: [f64; 3], i_c: [f64; 3]) -> [f64; 10] {
-    let [x, y, z] = c;
-    [
-        i_c[0] + m * (y * y + z * z),
-        -m * x * y,
-        -m * x * z,
-        i_c[1] + m * (x * x + z * z),
-        -m * y * z,
-        i_c[2] + m * (x * x + y * y),
-        m * x,
-        m * y,
-        m * z,
-        m,
-    ]
-}
-
-/// The robot's standard parameters with `extra` added to the last link.
-fn with_load<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, extra: &[f64; 10]) -> [f64; B] {
-    let mut pi = model.nominal_standard_parameters().to_vec();
-    let last = 10 * (N - 1);
-    for (k, v) in extra.iter().enumerate() {
-        pi[last + k] += v;
-    }
-    model.base_parameters_of(&pi).expect("standard parameter count")
-}
+#[path = "support/idim.rs"]
+mod support;
+use support::{load, with_load};
 
 #[test]
 fn a_load_on_the_puma_3dof_is_recovered_within_two_percent() {

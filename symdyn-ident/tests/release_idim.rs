@@ -4,9 +4,13 @@
 //! repetitions.
 
 #[cfg(not(debug_assertions))]
+#[path = "support/idim.rs"]
+mod support;
+
+#[cfg(not(debug_assertions))]
 mod release {
     use generated::{Panda, Puma560};
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
     use symdyn_ident::idim::{
         ExcitationOptions, FrictionTerms, IdentifyOptions, Layout, PayloadOptions, design_excitation, identify,
@@ -14,11 +18,7 @@ mod release {
     };
     use symdyn_model::RobotModel;
 
-    fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-        let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-        let u2: f64 = rng.random();
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
+    use super::support::{assert_within_one_percent, gaussian, load, with_load};
 
     fn panda_excitation() -> symdyn_ident::idim::FourierTrajectory<7> {
         let options = ExcitationOptions { iterations: 150, seed: 21, ..ExcitationOptions::default() };
@@ -37,12 +37,7 @@ mod release {
             model.nominal_base_parameters().iter().copied().chain([0.2, -0.3, 0.1, 0.25, -0.05, 0.08, 0.03]).collect();
         let record = simulate(&model, &layout, &truth, &panda_excitation(), 500.0).expect("simulated");
         let id = identify(&model, &record, None, &IdentifyOptions::default()).expect("identified");
-        let largest = truth.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for (i, name) in id.estimate.names.iter().enumerate() {
-            let (got, want) = (id.estimate.values[i], truth[i]);
-            let tol = 0.01 * want.abs() + 1e-6 * largest;
-            assert!((got - want).abs() <= tol, "{name}: got {got}, want {want} (tolerance {tol:e})");
-        }
+        assert_within_one_percent(&id.estimate.names, &id.estimate.values, &truth);
         let held_out = id.validation.as_ref().expect("held out").relative_error_percent;
         assert!(held_out < 0.05, "held-out relative error {held_out} %");
     }
@@ -96,24 +91,7 @@ mod release {
     fn a_panda_payload_is_recovered_within_two_percent() {
         let model = Panda;
         let (m, c, i_c) = (1.2, [0.01, -0.02, 0.09], [0.004, 0.005, 0.003]);
-        let [x, y, z] = c;
-        let load = [
-            i_c[0] + m * (y * y + z * z),
-            -m * x * y,
-            -m * x * z,
-            i_c[1] + m * (x * x + z * z),
-            -m * y * z,
-            i_c[2] + m * (x * x + y * y),
-            m * x,
-            m * y,
-            m * z,
-            m,
-        ];
-        let mut pi = model.nominal_standard_parameters().to_vec();
-        for (k, v) in load.iter().enumerate() {
-            pi[60 + k] += v;
-        }
-        let beta = model.base_parameters_of(&pi).expect("91 standard parameters");
+        let beta = with_load(&model, &load(m, c, i_c));
         let layout = Layout::new(&model, &FrictionTerms::none());
         let record = simulate(&model, &layout, &beta, &panda_excitation(), 500.0).expect("simulated");
         let id = identify_payload(&model, &record, None, &PayloadOptions::default()).expect("identified");

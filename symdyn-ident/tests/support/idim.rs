@@ -1,0 +1,53 @@
+// Each test crate that includes this file uses a different subset of its items.
+#![allow(dead_code)]
+//! Shared by the IDIM tests (debug and release): Gaussian noise, a load on the last link as standard parameters, and
+//! the check that identified values lie within 1 % of the truth.
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use symdyn_model::RobotModel;
+
+/// A standard normal sample (Box–Muller).
+pub fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// A load of mass `m`, centre of mass `c` (last link frame) and diagonal inertia `i_c` about its centre of mass,
+/// as standard parameters about the frame origin (parallel axes), written out here independently of the library.
+pub fn load(m: f64, c: [f64; 3], i_c: [f64; 3]) -> [f64; 10] {
+    let [x, y, z] = c;
+    [
+        i_c[0] + m * (y * y + z * z),
+        -m * x * y,
+        -m * x * z,
+        i_c[1] + m * (x * x + z * z),
+        -m * y * z,
+        i_c[2] + m * (x * x + y * y),
+        m * x,
+        m * y,
+        m * z,
+        m,
+    ]
+}
+
+/// The base parameters of the robot's standard parameters with `extra` added to the last link.
+pub fn with_load<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, extra: &[f64; 10]) -> [f64; B] {
+    let mut pi = model.nominal_standard_parameters().to_vec();
+    let last = 10 * (N - 1);
+    for (k, v) in extra.iter().enumerate() {
+        pi[last + k] += v;
+    }
+    model.base_parameters_of(&pi).expect("standard parameter count")
+}
+
+/// Asserts every identified value within 1 % of the truth, plus 1e-6 of the largest true value for those near 0.
+pub fn assert_within_one_percent(names: &[String], values: &[f64], truth: &[f64]) {
+    let largest = truth.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, name) in names.iter().enumerate() {
+        let (got, want) = (values[i], truth[i]);
+        let tol = 0.01 * want.abs() + 1e-6 * largest;
+        assert!((got - want).abs() <= tol, "{name}: got {got}, want {want} (tolerance {tol:e})");
+    }
+}
