@@ -3,18 +3,19 @@
 //! `--multistep` and `--payload`, and bad input ending with exit code 1 (2 for usage errors) and a message naming the
 //! problem.
 
-use std::path::PathBuf;
+use std::path::Path;
 use std::process::Output;
 
 mod command;
-use command::{assert_fails_with, stderr, stdout, symdyn};
+use command::{TempDir, assert_fails_with, stderr, stdout, symdyn};
 
-/// A fresh scratch directory for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("symdyn-converge-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+/// Asserts that `dir` holds the four figures, each file named `{prefix}{figure}.svg`, as SVG documents.
+fn assert_figures(dir: &Path, prefix: &str) {
+    for figure in ["path", "error", "control", "parameters"] {
+        let file = dir.join(format!("{prefix}{figure}.svg"));
+        let svg = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{} is not an SVG", file.display());
+    }
 }
 
 /// Parses stdout as exactly one JSON value and checks that it is the documented object for `robot` with `joints`
@@ -74,7 +75,8 @@ fn the_velocity_can_come_from_the_encoder_and_that_changes_the_run() {
 
 #[test]
 fn the_table_figures_and_log_are_written() {
-    let dir = scratch("figures");
+    let tmp = TempDir::new("converge-figures");
+    let dir = tmp.0.clone();
     let (plots, log) = (dir.join("plots"), dir.join("run.csv"));
     let out = symdyn(&[
         "converge",
@@ -93,17 +95,12 @@ fn the_table_figures_and_log_are_written() {
     for word in ["robot: puma560_3dof", "real", "estimated", "accuracy", "max tracking error", "saturated samples"] {
         assert!(text.contains(word), "the report should contain `{word}`:\n{text}");
     }
-    for figure in ["path", "error", "control", "parameters"] {
-        let file = plots.join(format!("{figure}.svg"));
-        let svg = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{} is not an SVG", file.display());
-    }
+    assert_figures(&plots, "");
     let csv = std::fs::read_to_string(&log).expect("the log");
     let header = csv.lines().next().expect("a header");
     assert!(header.starts_with("t,") && header.contains("q1") && header.contains("tau1"), "{header}");
     // One row per sampling instant of 1 ms over 0.2 s, both ends included.
     assert_eq!(csv.lines().count() - 1, 201, "rows");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -119,7 +116,8 @@ fn multistep_json_is_the_documented_object_of_the_6dof_run() {
 
 #[test]
 fn multistep_prints_both_steps_and_draws_and_logs_both() {
-    let dir = scratch("multistep");
+    let tmp = TempDir::new("converge-multistep");
+    let dir = tmp.0.clone();
     let (plots, log) = (dir.join("plots"), dir.join("run.csv"));
     let out = symdyn(&[
         "converge",
@@ -150,11 +148,7 @@ fn multistep_prints_both_steps_and_draws_and_logs_both() {
         .unwrap_or_else(|| panic!("no residual in:\n{text}"));
     assert!(residual < 1e-12, "lock map residual {residual}, want < 1e-12");
     for step in ["step1_", "step2_"] {
-        for figure in ["path", "error", "control", "parameters"] {
-            let file = plots.join(format!("{step}{figure}.svg"));
-            let svg = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-            assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{} is not an SVG", file.display());
-        }
+        assert_figures(&plots, step);
     }
     // Step 2's log under the given name with six joints, step 1's beside it with three; 51 instants of 1 ms each.
     for (file, joints) in [(log.clone(), 6), (dir.join("step1_run.csv"), 3)] {
@@ -164,7 +158,6 @@ fn multistep_prints_both_steps_and_draws_and_logs_both() {
         assert!(has(joints) && !has(joints + 1), "{}: want joints q1..q{joints}: {header}", file.display());
         assert_eq!(csv.lines().count() - 1, 51, "{}: rows", file.display());
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -204,7 +197,8 @@ fn payload_json_has_the_loads_rows() {
 
 #[test]
 fn payload_prints_the_load_table_and_draws_the_tuned_parameters() {
-    let dir = scratch("payload");
+    let tmp = TempDir::new("converge-payload");
+    let dir = tmp.0.clone();
     let (plots, log) = (dir.join("plots"), dir.join("run.csv"));
     let out = symdyn(&[
         "converge",
@@ -238,7 +232,6 @@ fn payload_prints_the_load_table_and_draws_the_tuned_parameters() {
     let csv = std::fs::read_to_string(&log).expect("the log");
     // One row per sampling instant of 5 ms over 0.1 s, both ends included.
     assert_eq!(csv.lines().count() - 1, 21, "rows");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -272,7 +265,8 @@ fn bad_multistep_and_payload_input_names_the_problem() {
 #[test]
 fn bad_input_names_the_problem() {
     assert_fails_with(&symdyn(&["converge", "kuka", "--duration", "0.1"]), &["kuka"]);
-    let dir = scratch("bad");
+    let tmp = TempDir::new("converge-bad");
+    let dir = tmp.0.clone();
     let strategy = dir.join("strategy.toml");
     std::fs::write(&strategy, "[groups]\nwrist = [\"ZZ4\", \"NOPE\"]\n").unwrap();
     assert_fails_with(
@@ -285,5 +279,4 @@ fn bad_input_names_the_problem() {
     );
     let usage = symdyn(&["converge", "scara", "--scale", "-1"]);
     assert_eq!(usage.status.code(), Some(2), "a usage error: {}", stderr(&usage));
-    let _ = std::fs::remove_dir_all(&dir);
 }
