@@ -5,7 +5,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use symdyn::codegen::graph::Input;
 use symdyn::codegen::{Built, build};
-use symdyn::dynamics::rnea;
+use symdyn::dynamics::{SymbolicModel, rnea};
 use symdyn::robot::Robot;
 use symdyn::robot::sampling::random_state;
 
@@ -53,7 +53,8 @@ fn close(got: &[f64], want: &[f64], what: &str) {
 #[test]
 fn generated_functions_equal_the_symbolic_model_and_rnea() {
     for c in cases() {
-        let m = &c.built.model;
+        // The expanded Lagrangian model, derived independently of the recursions the graph was built from.
+        let m = &SymbolicModel::derive(&c.robot).unwrap();
         let n = m.dof();
         let mut rng = ChaCha8Rng::seed_from_u64(2024);
         for k in 0..100 {

@@ -49,7 +49,7 @@ fn scara_gravity_acts_only_on_the_prismatic_joint() {
     assert_eq!(fv2.edges.len(), 1, "FV2 edges: {:?}", fv2.edges);
     assert_eq!(fv2.edges[0].joint, 2);
     assert_eq!(fv2.edges[0].kinds, [TermKind::Viscous]);
-    assert_eq!(fv2.edges[0].terms, 1);
+    assert_eq!(fv2.edges[0].terms, Some(1));
     assert_eq!(fv2.phases, [Phase::ConstantVelocity]);
 
     // Only ZZ1 of link 1's inertia acts (rotation about a vertical axis): XX1 acts nowhere and is reported so.
@@ -392,7 +392,7 @@ fn json_output_has_the_documented_shape() {
         assert_eq!(edges.len(), node.edges.len());
         for (e, edge) in edges.iter().zip(&node.edges) {
             assert_eq!(e["joint"], edge.joint);
-            assert_eq!(e["terms"], edge.terms);
+            assert_eq!(e["terms"].as_u64(), edge.terms.map(|t| t as u64));
             for k in e["kinds"].as_array().unwrap() {
                 assert!(kind_names.contains(&k.as_str().unwrap()), "{k}");
             }
@@ -411,4 +411,31 @@ fn json_output_has_the_documented_shape() {
     // A graph round-trips through serde as well.
     let back: ParameterGraph = serde_json::from_str(&serde_json::to_string(&graph).unwrap()).unwrap();
     assert_eq!(back, graph);
+}
+
+/// The graph read off the numeric model (no expansion) has the same edges and kinds as the one read term by term off
+/// the expanded regressor, for the closed-form base parameters of every built-in robot.
+#[test]
+fn numeric_graph_equals_the_symbolic_graph_on_every_builtin_robot() {
+    use symdyn::dynamics::NumericModel;
+    use symdyn::params::graph::{grouped_parameter_graph, numeric_parameter_graph};
+    use symdyn::params::grouping::{GroupingOptions, group_parameters};
+    for name in robots::names() {
+        let (robot, symbolic) = model(name);
+        let numeric = NumericModel::new(&robot).unwrap();
+        let grouping = group_parameters(&numeric, &robot, &GroupingOptions::default()).unwrap();
+        let want = grouped_parameter_graph(&symbolic, &grouping);
+        let got = numeric_parameter_graph(&numeric, &robot, &grouping).unwrap();
+        assert_eq!(got.parameters.len(), want.parameters.len(), "{name}");
+        for (g, w) in got.parameters.iter().zip(&want.parameters) {
+            assert_eq!(g.name, w.name, "{name}");
+            assert_eq!(g.column, w.column, "{name}: {}", g.name);
+            let edges = |n: &symdyn::params::graph::ParameterNode| -> Vec<(usize, Vec<TermKind>)> {
+                n.edges.iter().map(|e| (e.joint, e.kinds.clone())).collect()
+            };
+            assert_eq!(edges(g), edges(w), "{name}: edges of {}", g.name);
+            assert_eq!(g.phases, w.phases, "{name}: phases of {}", g.name);
+        }
+        assert_eq!(got.identification_order(), want.identification_order(), "{name}");
+    }
 }

@@ -29,7 +29,7 @@ use std::collections::BTreeMap;
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::dynamics::{ModelError, SymbolicModel};
+use crate::dynamics::{ModelError, NumericModel};
 use crate::params::grouping::{GroupingError, GroupingOptions, group_parameters, joint_frame_chain};
 use crate::robot::Robot;
 use builders::{JointSignals, LinkParameters};
@@ -122,8 +122,8 @@ pub struct Built {
     pub graph: Graph,
     /// The functions, in emission order.
     pub functions: Vec<Function>,
-    /// The symbolic model they were built from.
-    pub model: SymbolicModel,
+    /// The model they were built from (evaluated by recursions; nothing is expanded).
+    pub model: NumericModel,
     /// Its closed-form base parameters (the `beta` of the functions).
     pub grouping: crate::params::grouping::Grouping,
 }
@@ -137,7 +137,7 @@ impl Built {
 
 /// Builds every generated function of `robot` in one graph.
 pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
-    let model = SymbolicModel::derive(robot)?;
+    let model = NumericModel::new(robot)?;
     let grouping = group_parameters(&model, robot, &GroupingOptions::default())?;
     let chain = joint_frame_chain(&model, robot);
     let (n, b, p) = (model.dof(), grouping.parameters.len(), model.layout.len());

@@ -297,3 +297,44 @@ pub fn sign(x: f64) -> f64 {
         0.0
     }
 }
+
+impl super::numeric::StandardModel for SymbolicModel {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn dof(&self) -> usize {
+        self.kinds.len()
+    }
+    fn layout(&self) -> &ParameterLayout {
+        &self.layout
+    }
+    fn parameters(&self) -> &[f64] {
+        &self.parameters
+    }
+    fn symbols(&self) -> &SymbolTable {
+        &self.symbols
+    }
+    fn stacked_regressor(
+        &self,
+        states: &[[Vec<f64>; 4]],
+        symbols: Option<&[f64]>,
+    ) -> Result<nalgebra::DMatrix<f64>, ModelError> {
+        let (n, p) = (self.dof(), self.layout.len());
+        let mut w = nalgebra::DMatrix::<f64>::zeros(states.len() * n, p);
+        let mut row = vec![0.0; p];
+        for (s, [q, qd, qrd, qrdd]) in states.iter().enumerate() {
+            let mut env = self.env(q, qd, qrd, qrdd)?;
+            if let Some(values) = symbols {
+                env.set(VarKind::Symbol, values);
+            }
+            for (i, expr) in self.regressor.iter().enumerate() {
+                row.fill(0.0);
+                expr.eval_columns(&env, &mut row);
+                for (k, &x) in row.iter().enumerate() {
+                    w[(s * n + i, k)] = x;
+                }
+            }
+        }
+        Ok(w)
+    }
+}

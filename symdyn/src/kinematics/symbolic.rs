@@ -40,6 +40,22 @@ impl SymbolTable {
     }
 }
 
+/// The geometric symbols of `robot` in the order the symbolic derivation meets them (per joint `d` then `a`, then
+/// the gravity entries), without deriving anything.
+pub fn symbol_table(robot: &Robot) -> Result<SymbolTable, KinematicsError> {
+    let mut symbols = SymbolTable::default();
+    for joint in &robot.joints {
+        if let JointGeometry::Dh { a, d, .. } = &joint.geometry {
+            symbols.poly(d)?;
+            symbols.poly(a)?;
+        }
+    }
+    for g in &robot.gravity {
+        symbols.poly(g)?;
+    }
+    Ok(symbols)
+}
+
 /// Errors of the symbolic kinematics.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum KinematicsError {

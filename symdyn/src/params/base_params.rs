@@ -80,7 +80,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::dynamics::{ModelError, SymbolicModel};
+use crate::dynamics::{ModelError, StandardModel};
 use crate::robot::sampling::{random_state, seeded};
 use crate::robot::{ParameterKind, ParameterLayout, Robot};
 
@@ -255,7 +255,7 @@ pub fn priority_order(layout: &ParameterLayout) -> Vec<usize> {
 ///
 /// `robot` is the description the model was derived from; its joint limits bound the random states.
 pub fn numeric_base_parameters(
-    model: &SymbolicModel,
+    model: &impl StandardModel,
     robot: &Robot,
     options: &BaseOptions,
 ) -> Result<NumericBase, BaseError> {
@@ -265,13 +265,13 @@ pub fn numeric_base_parameters(
     }
     if n != robot.dof() {
         return Err(BaseError::RobotMismatch {
-            model: model.name.clone(),
+            model: model.name().to_string(),
             model_dof: n,
             robot: robot.name.clone(),
             robot_dof: robot.dof(),
         });
     }
-    let p = model.layout.len();
+    let p = model.layout().len();
     let samples = options.samples.unwrap_or_else(|| (ROWS_PER_PARAMETER * p).div_ceil(n));
     let rows = samples * n;
     if rows < p {
@@ -283,27 +283,18 @@ pub fn numeric_base_parameters(
     }
 
     // 1. The stacked regressor, column-major (one contiguous column per parameter).
-    let mut w = DMatrix::<f64>::zeros(rows, p);
     let mut rng = seeded(options.seed);
-    let mut row = vec![0.0; p];
-    for s in 0..samples {
-        let [q, qd, qrd, qrdd] = random_state(robot, &mut rng);
-        let env = model.env(&q, &qd, &qrd, &qrdd)?;
-        for (i, expr) in model.regressor.iter().enumerate() {
-            row.fill(0.0);
-            expr.eval_columns(&env, &mut row);
-            for (k, &x) in row.iter().enumerate() {
-                if !x.is_finite() {
-                    return Err(BaseError::NonFinite {
-                        sample: s,
-                        joint: i + 1,
-                        parameter: model.layout.parameters[k].name.clone(),
-                        value: x,
-                    });
-                }
-                w[(s * n + i, k)] = x;
-            }
-        }
+    let states: Vec<[Vec<f64>; 4]> = (0..samples).map(|_| random_state(robot, &mut rng)).collect();
+    let mut w = model.stacked_regressor(&states, None)?;
+    if let Some(((r, k), &x)) =
+        w.iter().enumerate().map(|(e, x)| ((e % rows, e / rows), x)).find(|(_, x)| !x.is_finite())
+    {
+        return Err(BaseError::NonFinite {
+            sample: r / n,
+            joint: r % n + 1,
+            parameter: model.layout().parameters[k].name.clone(),
+            value: x,
+        });
     }
 
     // 2. Column scaling; (numerically) zero columns never act.
@@ -325,7 +316,7 @@ pub fn numeric_base_parameters(
     let mut dependent = Vec::new();
     let mut column_residuals = vec![0.0; p];
     let mut r = vec![0.0; rows];
-    for k in priority_order(&model.layout) {
+    for k in priority_order(model.layout()) {
         if unidentifiable.binary_search(&k).is_ok() {
             continue;
         }
@@ -471,17 +462,18 @@ impl NumericBase {
     /// The base regressor `Y_b(q, q̇, q̇_r, q̈_r)`, `n` rows of `B` columns, with `Y_b β = Y π`.
     pub fn base_regressor(
         &self,
-        model: &SymbolicModel,
+        model: &impl StandardModel,
         q: &[f64],
         qd: &[f64],
         qrd: &[f64],
         qrdd: &[f64],
     ) -> Result<Vec<Vec<f64>>, BaseError> {
-        if model.layout.len() != self.standard_count() {
-            return Err(BaseError::LayoutMismatch { base: self.standard_count(), model: model.layout.len() });
+        if model.layout().len() != self.standard_count() {
+            return Err(BaseError::LayoutMismatch { base: self.standard_count(), model: model.layout().len() });
         }
-        let full = model.slotine_li_regressor(q, qd, qrd, qrdd)?;
-        Ok(full.iter().map(|row| self.base_regressor_row(row)).collect())
+        let state = [q.to_vec(), qd.to_vec(), qrd.to_vec(), qrdd.to_vec()];
+        let full = model.stacked_regressor(std::slice::from_ref(&state), None)?;
+        Ok(full.row_iter().map(|row| self.base_regressor_row(&row.iter().copied().collect::<Vec<_>>())).collect())
     }
 
     /// Names of the base parameters: the name of the kept standard parameter, with Khalil's `R` ("regrouped")
@@ -540,6 +532,7 @@ fn format_coefficient(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::SymbolicModel;
 
     fn layout_of(name: &str) -> ParameterLayout {
         let (robot, _) = Robot::load(name, None, None).expect("built-in robot");

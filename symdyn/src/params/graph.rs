@@ -49,9 +49,11 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dynamics::SymbolicModel;
+use crate::dynamics::{NumericModel, StandardModel, SymbolicModel};
 use crate::expr::{Factor, Poly, VarKind};
 use crate::robot::ParameterKind;
+use crate::robot::Robot;
+use crate::robot::sampling::{random_state, seeded};
 
 use super::grouping::{BaseColumnSource, Grouping};
 
@@ -187,8 +189,10 @@ pub struct Edge {
     pub joint: usize,
     /// The kinds of the terms through which the parameter acts, sorted, each once.
     pub kinds: Vec<TermKind>,
-    /// Number of terms of the parameter's column in row `i` of the regressor.
-    pub terms: usize,
+    /// Number of terms of the parameter's column in row `i` of the expanded regressor; `None` for a graph read off
+    /// the numeric model ([`numeric_parameter_graph`]), which never expands it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terms: Option<usize>,
 }
 
 /// One parameter of the graph.
@@ -291,15 +295,93 @@ pub fn parameter_graph(model: &SymbolicModel, base: &[BaseColumn]) -> ParameterG
 /// base regressor column (for a standard-DH link a combination of the link's standard columns); `column` is the
 /// slot of its joint-frame parameter in the standard numbering (`10·link + which`) or the drive parameter's index.
 pub fn grouped_parameter_graph(model: &SymbolicModel, grouping: &Grouping) -> ParameterGraph {
+    let regressor = grouping.symbolic_regressor(model);
     let nodes = grouping.parameters.iter().enumerate().map(|(b, p)| {
         let (column, kind) = match p.source {
             BaseColumnSource::JointFrame { link, which } => (10 * link + which, None),
             BaseColumnSource::Drive { index } => (index, model.layout.parameters.get(index).map(|q| q.kind)),
         };
-        let rows: Vec<Poly> = grouping.regressor.iter().map(|row| row[b].clone()).collect();
+        let rows: Vec<Poly> = regressor.iter().map(|row| row[b].clone()).collect();
         (p.name.clone(), column, kind, rows)
     });
     graph_of_columns(model, nodes)
+}
+
+/// The graph of the closed-form base parameters of a [`Grouping`] read off the numeric model, nothing expanded:
+/// at seeded random states, each base column is evaluated in three parts — `H q̈_r` (no velocity, no gravity),
+/// `C(q, q̇) q̇_r` (no acceleration, no gravity) and `D(q)` (at rest) — and a part that is nonzero in row `i`
+/// (above `1e-10` of the column's largest entry) makes an edge of kind inertia, Coriolis or gravity. A drive
+/// parameter acts on its own joint through its own kind (armature: inertia). The same classification as
+/// [`grouped_parameter_graph`] gives term by term, without the term counts ([`Edge::terms`] is `None`).
+pub fn numeric_parameter_graph(
+    model: &NumericModel,
+    robot: &Robot,
+    grouping: &Grouping,
+) -> Result<ParameterGraph, crate::dynamics::ModelError> {
+    let n = model.dof();
+    let mut rng = seeded(0x6A1F);
+    let states: Vec<[Vec<f64>; 4]> = (0..6).map(|_| random_state(robot, &mut rng)).collect();
+    let zeros = vec![0.0; n];
+    let part = |which: usize| -> Vec<[Vec<f64>; 4]> {
+        states
+            .iter()
+            .map(|[q, qd, qrd, qrdd]| match which {
+                0 => [q.clone(), zeros.clone(), zeros.clone(), qrdd.clone()],
+                1 => [q.clone(), qd.clone(), qrd.clone(), zeros.clone()],
+                _ => [q.clone(), zeros.clone(), zeros.clone(), zeros.clone()],
+            })
+            .collect()
+    };
+    let mut flat = model.clone();
+    for g in &mut flat.robot.gravity {
+        g.value = 0.0;
+    }
+    let inertia = grouping.stacked_base_regressor(model, &flat.stacked_regressor(&part(0), None)?);
+    let coriolis = grouping.stacked_base_regressor(model, &flat.stacked_regressor(&part(1), None)?);
+    let gravity = grouping.stacked_base_regressor(model, &model.stacked_regressor(&part(2), None)?);
+    let parts = [(TermKind::Inertia, &inertia), (TermKind::Coriolis, &coriolis), (TermKind::Gravity, &gravity)];
+    let parameters = grouping
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(b, p)| {
+            let (column, edges) = match p.source {
+                BaseColumnSource::Drive { index } => {
+                    let edge = match model.layout.parameters.get(index).map(|q| q.kind) {
+                        Some(ParameterKind::Armature { joint }) => Some((joint, TermKind::Inertia)),
+                        Some(ParameterKind::Viscous { joint }) => Some((joint, TermKind::Viscous)),
+                        Some(ParameterKind::Coulomb { joint }) => Some((joint, TermKind::Coulomb)),
+                        Some(ParameterKind::Offset { joint }) => Some((joint, TermKind::Offset)),
+                        _ => None,
+                    };
+                    let edges = edge
+                        .map(|(joint, kind)| vec![Edge { joint: joint + 1, kinds: vec![kind], terms: None }])
+                        .unwrap_or_default();
+                    (index, edges)
+                }
+                BaseColumnSource::JointFrame { link, which } => {
+                    let scale = parts.iter().map(|(_, w)| w.column(b).amax()).fold(0.0, f64::max);
+                    let edges = (0..n)
+                        .filter_map(|i| {
+                            let kinds: Vec<TermKind> = parts
+                                .iter()
+                                .filter(|(_, w)| {
+                                    (0..states.len()).any(|s| w[(s * n + i, b)].abs() > 1e-10 * scale && scale > 0.0)
+                                })
+                                .map(|(k, _)| *k)
+                                .collect();
+                            (!kinds.is_empty()).then_some(Edge { joint: i + 1, kinds, terms: None })
+                        })
+                        .collect();
+                    (10 * link + which, edges)
+                }
+            };
+            let phases: BTreeSet<Phase> =
+                edges.iter().flat_map(|e: &Edge| e.kinds.iter().flat_map(|k| k.phases().iter().copied())).collect();
+            ParameterNode { name: p.name.clone(), column, edges, phases: phases.into_iter().collect() }
+        })
+        .collect();
+    Ok(ParameterGraph { robot: model.robot.name.clone(), joints: n, parameters })
 }
 
 /// Builds the graph from named regressor columns (one polynomial per joint row).
@@ -317,7 +399,7 @@ fn graph_of_columns(
                 .map(|(i, col)| {
                     let kinds: BTreeSet<TermKind> = col.terms().iter().map(|t| classify_term(&t.mono, kind)).collect();
                     phases.extend(kinds.iter().flat_map(|k| k.phases().iter().copied()));
-                    Edge { joint: i + 1, kinds: kinds.into_iter().collect(), terms: col.term_count() }
+                    Edge { joint: i + 1, kinds: kinds.into_iter().collect(), terms: Some(col.term_count()) }
                 })
                 .collect();
             ParameterNode { name, column, edges, phases: phases.into_iter().collect() }
@@ -403,7 +485,10 @@ impl ParameterGraph {
                         .iter()
                         .map(|e| {
                             let kinds: Vec<&str> = e.kinds.iter().map(|k| k.name()).collect();
-                            format!("τ{} {} ({})", e.joint, kinds.join("+"), e.terms)
+                            match e.terms {
+                                Some(t) => format!("τ{} {} ({t})", e.joint, kinds.join("+")),
+                                None => format!("τ{} {}", e.joint, kinds.join("+")),
+                            }
                         })
                         .collect::<Vec<_>>()
                         .join("; ")
@@ -548,7 +633,7 @@ mod tests {
             ParameterNode {
                 name: name.to_string(),
                 column: 0,
-                edges: vec![Edge { joint, kinds, terms: 1 }],
+                edges: vec![Edge { joint, kinds, terms: Some(1) }],
                 phases: phases.into_iter().collect(),
             }
         };

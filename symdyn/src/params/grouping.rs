@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::dynamics::SymbolicModel;
+use crate::dynamics::{StandardModel, SymbolicModel};
 use crate::expr::{Env, LinExpr, Poly, Var, VarKind};
 use crate::robot::sampling::{random_state, seeded};
 use crate::robot::{DhConvention, Geom, INERTIAL_NAMES, JointGeometry, JointKind, ParameterKind, Robot, exact_sin_cos};
@@ -250,8 +250,10 @@ pub struct Grouping {
     pub parameters: Vec<BaseParameter>,
     /// Grouped combinations that never act.
     pub not_acting: Vec<NotActing>,
-    /// Base regressor `Y_b` as polynomials: `regressor[i][b]` is row `i`, column `b`.
-    pub regressor: Vec<Vec<Poly>>,
+    /// The base regressor's columns as combinations of the standard ones: column `b` of `Y_b` is
+    /// `Σ c · Y[:, k]` over the pairs `(k, c)` of `columns[b]`, `c` a polynomial in the length symbols (a joint-frame
+    /// parameter's column is a combination of its link's link-frame columns).
+    pub columns: Vec<Vec<(usize, Poly)>>,
     /// Standard parameters that were grouped into others (none of their own base parameter).
     pub eliminated: Vec<usize>,
     /// Relative residual of the final check `Y_b β = Y π` on fresh states.
@@ -270,6 +272,9 @@ pub enum GroupingError {
         /// The candidate column.
         column: String,
     },
+    /// The model could not be evaluated at a sampled state.
+    #[error("the model cannot be evaluated at a sampled state: {0}")]
+    Model(String),
     /// The closed forms fail the final check.
     #[error("the grouped parameters do not reproduce the model: relative residual {residual:e} of Y_b β − Y π")]
     CheckFailed {
@@ -314,12 +319,17 @@ struct Candidate {
     index: usize,
     expression: Poly,
     source: BaseColumnSource,
-    column: Vec<Poly>,
+    /// Its regressor column as a combination of standard columns (see [`Grouping::columns`]).
+    column: Vec<(usize, Poly)>,
 }
 
-/// Groups the standard parameters of `model` (derived from `robot`) into closed-form base parameters.
+/// Groups the standard parameters of `model` (of `robot`) into closed-form base parameters.
+///
+/// Only the per-link transfer is symbolic (in the standard parameters and length symbols, never in the joint
+/// variables); the regressor is sampled through [`StandardModel::stacked_regressor`], so with a
+/// [`NumericModel`](crate::dynamics::NumericModel) nothing is expanded and the cost is polynomial in the joints.
 pub fn group_parameters(
-    model: &SymbolicModel,
+    model: &impl StandardModel,
     robot: &Robot,
     options: &GroupingOptions,
 ) -> Result<Grouping, GroupingError> {
@@ -327,7 +337,7 @@ pub fn group_parameters(
     if n == 0 {
         return Err(GroupingError::NoJoints);
     }
-    let sym = SymbolLookup(&model.symbols.names);
+    let sym = SymbolLookup(&model.symbols().names);
     let frames: Vec<(Change, Change)> = (0..n).map(|j| joint_frames(robot, j, &sym)).collect();
 
     // 1. Link parameters in their joint frames, as expressions of the standard parameters.
@@ -383,21 +393,11 @@ pub fn group_parameters(
     }
 
     // Regressor columns of the joint-frame parameters: Y_J = Y_F · T(F ← J) per link.
-    let columns_of_link = |j: usize, which: usize| -> Vec<Poly> {
+    let columns_of_link = |j: usize, which: usize| -> Vec<(usize, Poly)> {
         let mut e = [(); 10].map(|_| Poly::zero());
         e[which] = Poly::one();
         let back = change_parameters(&frames[j].0.inverse(), &e);
-        (0..n)
-            .map(|i| {
-                let mut col = Poly::zero();
-                for (l, coeff) in back.iter().enumerate() {
-                    if !coeff.is_zero() {
-                        col = col.add(&model.regressor[i].column(10 * j + l).mul(coeff));
-                    }
-                }
-                col
-            })
-            .collect()
+        back.into_iter().enumerate().filter(|(_, c)| !c.is_zero()).map(|(l, c)| (10 * j + l, c)).collect()
     };
 
     // 3. Candidates in priority order.
@@ -416,7 +416,7 @@ pub fn group_parameters(
             });
         }
     }
-    for (k, p) in model.layout.parameters.iter().enumerate() {
+    for (k, p) in model.layout().parameters.iter().enumerate() {
         let (base, joint) = match p.kind {
             ParameterKind::Inertial { .. } => continue,
             ParameterKind::Armature { joint } => ("IA", joint),
@@ -429,7 +429,7 @@ pub fn group_parameters(
             index: joint + 1,
             expression: Poly::var(Var::param(k)),
             source: BaseColumnSource::Drive { index: k },
-            column: (0..n).map(|i| model.regressor[i].column(k)).collect(),
+            column: vec![(k, Poly::one())],
         });
     }
 
@@ -437,7 +437,8 @@ pub fn group_parameters(
     let samples = options.samples.unwrap_or_else(|| (5 * candidates.len()).div_ceil(n).max(8));
     let states = sample_states(robot, samples, options.seed);
     let all: Vec<usize> = (0..candidates.len()).collect();
-    let w = sample_columns(model, &states, &candidates, &all, &model.symbols.values)?;
+    let standard = stacked(model, &states, None)?;
+    let w = sample_columns(&standard, &candidates, &all, &model.symbols().values)?;
     let scale = w.column_iter().map(|c| c.norm()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     let mut kept: Vec<usize> = Vec::new();
     let mut basis: Vec<DVector<f64>> = Vec::new();
@@ -479,8 +480,10 @@ pub fn group_parameters(
     let mut exact = vec![true; candidates.len()];
     let mut expressions: Vec<Poly> = candidates.iter().map(|c| c.expression.clone()).collect();
     let mut rng = seeded(options.seed ^ 0x5B3);
+    let most_involved = dependencies.iter().map(|(_, inv)| inv.len()).max().unwrap_or(0);
+    let perturbed = perturbed_samples(model, &states, most_involved, &mut rng)?;
     for (c, involved) in &dependencies {
-        let coefficients = symbolic_coefficients(model, &states, &candidates, *c, involved, &mut rng)?;
+        let coefficients = symbolic_coefficients(model, &perturbed, &candidates, *c, involved)?;
         for ((b, k), poly) in involved.iter().zip(coefficients) {
             let coeff = match poly {
                 Some(p) => p,
@@ -493,7 +496,7 @@ pub fn group_parameters(
         }
     }
 
-    let env_values = Env::new().with(VarKind::Param, &model.parameters).with(VarKind::Symbol, &model.symbols.values);
+    let env_values = Env::new().with(VarKind::Param, model.parameters()).with(VarKind::Symbol, &model.symbols().values);
     let parameters: Vec<BaseParameter> = kept
         .iter()
         .map(|&c| {
@@ -501,7 +504,7 @@ pub fn group_parameters(
             // A base parameter that is one standard parameter keeps its name; a grouped one is named after its
             // joint-frame parameter with Khalil's R.
             let name = match plain_parameter(&expressions[c]) {
-                Some(k) => model.layout.parameters[k].name.clone(),
+                Some(k) => model.layout().parameters[k].name.clone(),
                 None => format!("{}R{}", cand.name_base, cand.index),
             };
             BaseParameter {
@@ -513,11 +516,10 @@ pub fn group_parameters(
             }
         })
         .collect();
-    let regressor: Vec<Vec<Poly>> =
-        (0..n).map(|i| kept.iter().map(|&c| candidates[c].column[i].clone()).collect()).collect();
+    let columns: Vec<Vec<(usize, Poly)>> = kept.iter().map(|&c| candidates[c].column.clone()).collect();
 
     // Standard parameters left without a base parameter of their own.
-    let mut used = vec![false; model.layout.len()];
+    let mut used = vec![false; model.layout().len()];
     for p in &parameters {
         if let Ok(lin) = LinExpr::collect(&p.expression) {
             for (k, _) in lin.columns() {
@@ -525,9 +527,9 @@ pub fn group_parameters(
             }
         }
     }
-    let eliminated = (0..model.layout.len()).filter(|&k| !used[k]).collect();
+    let eliminated = (0..model.layout().len()).filter(|&k| !used[k]).collect();
 
-    let mut grouping = Grouping { parameters, not_acting, regressor, eliminated, check_residual: 0.0 };
+    let mut grouping = Grouping { parameters, not_acting, columns, eliminated, check_residual: 0.0 };
     grouping.check_residual = check(model, robot, &grouping, options.seed ^ 0xC4EC)?;
     Ok(grouping)
 }
@@ -538,27 +540,32 @@ fn sample_states(robot: &Robot, count: usize, seed: u64) -> Vec<[Vec<f64>; 4]> {
     (0..count).map(|_| random_state(robot, &mut rng)).collect()
 }
 
-/// The candidate columns `which`, evaluated at `states` with the symbol values `symbols`: rows state-major.
-fn sample_columns(
-    model: &SymbolicModel,
+/// The standard regressor stacked over `states` for the symbol values `symbols` (`None`: the description's).
+fn stacked(
+    model: &impl StandardModel,
     states: &[[Vec<f64>; 4]],
+    symbols: Option<&[f64]>,
+) -> Result<DMatrix<f64>, GroupingError> {
+    model.stacked_regressor(states, symbols).map_err(|e| GroupingError::Model(e.to_string()))
+}
+
+/// The candidate columns `which` from the stacked standard regressor `standard`, with the symbol values `symbols`
+/// in their combination coefficients.
+fn sample_columns(
+    standard: &DMatrix<f64>,
     candidates: &[Candidate],
     which: &[usize],
     symbols: &[f64],
 ) -> Result<DMatrix<f64>, GroupingError> {
-    let n = model.dof();
-    let mut w = DMatrix::<f64>::zeros(states.len() * n, which.len());
-    for (s, [q, qd, qrd, qrdd]) in states.iter().enumerate() {
-        let mut env = model.env(q, qd, qrd, qrdd).map_err(|_| GroupingError::NoJoints)?;
-        env.set(VarKind::Symbol, symbols);
-        for (c, &cand) in which.iter().enumerate() {
-            for i in 0..n {
-                let x = candidates[cand].column[i].eval(&env);
-                if !x.is_finite() {
-                    return Err(GroupingError::NotFinite { column: candidates[cand].name() });
-                }
-                w[(s * n + i, c)] = x;
-            }
+    let env = Env::new().with(VarKind::Symbol, symbols);
+    let mut w = DMatrix::<f64>::zeros(standard.nrows(), which.len());
+    for (c, &cand) in which.iter().enumerate() {
+        for (k, coeff) in &candidates[cand].column {
+            let x = coeff.eval(&env);
+            w.column_mut(c).axpy(x, &standard.column(*k), 1.0);
+        }
+        if w.column(c).iter().any(|x| !x.is_finite()) {
+            return Err(GroupingError::NotFinite { column: candidates[cand].name() });
         }
     }
     Ok(w)
@@ -586,48 +593,81 @@ fn monomials_up_to_2(count: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The coefficients of dependency `c = Σ κ_b b` as polynomials in the length symbols, or `None` where no
-/// polynomial of degree ≤ 2 reproduces them (then the nominal number is used).
-fn symbolic_coefficients(
-    model: &SymbolicModel,
+/// The standard regressor at perturbed geometries, shared by every dependency's fit: the nominal symbol values
+/// first, then `fits + checks` random ones (each symbol scaled by 0.6–1.4, or drawn from 0.1–1 when zero), each
+/// with the regressor stacked over enough of `states` to determine `involved` coefficients.
+struct Perturbed {
+    samples: Vec<(Vec<f64>, DMatrix<f64>)>,
+    monomials: Vec<Vec<usize>>,
+    checks: usize,
+}
+
+fn perturbed_samples(
+    model: &impl StandardModel,
     states: &[[Vec<f64>; 4]],
-    candidates: &[Candidate],
-    c: usize,
-    involved: &[(usize, f64)],
+    involved: usize,
     rng: &mut ChaCha8Rng,
-) -> Result<Vec<Option<Poly>>, GroupingError> {
-    let nominal = &model.symbols.values;
+) -> Result<Perturbed, GroupingError> {
+    let nominal = &model.symbols().values;
     let monomials = monomials_up_to_2(nominal.len());
-    let fits = monomials.len();
     let checks = 3;
-    let mut which: Vec<usize> = involved.iter().map(|(b, _)| *b).collect();
-    which.push(c);
-    let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(nominal.clone(), involved.iter().map(|(_, k)| *k).collect())];
-    if !nominal.is_empty() {
-        for _ in 0..fits + checks {
+    let mut samples = Vec::new();
+    if !nominal.is_empty() && involved > 0 {
+        let n = model.dof().max(1);
+        let count = (4 * (involved + 1)).div_ceil(n).max(4).min(states.len());
+        let subset = &states[..count];
+        samples.push((nominal.clone(), stacked(model, subset, Some(nominal))?));
+        for _ in 0..monomials.len() + checks {
             let values: Vec<f64> = nominal
                 .iter()
                 .map(|v| if *v == 0.0 { rng.random_range(0.1..1.0) } else { v * rng.random_range(0.6..1.4) })
                 .collect();
-            let w = sample_columns(model, states, candidates, &which, &values)?;
-            let kept: Vec<usize> = (0..involved.len()).collect();
-            let kappa = least_squares(&w, &kept, &w.column(involved.len()).into_owned());
-            samples.push((values, kappa.iter().copied().collect()));
+            let w = stacked(model, subset, Some(&values))?;
+            samples.push((values, w));
         }
+    }
+    Ok(Perturbed { samples, monomials, checks })
+}
+
+/// The coefficients of dependency `c = Σ κ_b b` as polynomials in the length symbols, or `None` where no
+/// polynomial of degree ≤ 2 reproduces them (then the nominal number is used).
+fn symbolic_coefficients(
+    model: &impl StandardModel,
+    perturbed: &Perturbed,
+    candidates: &[Candidate],
+    c: usize,
+    involved: &[(usize, f64)],
+) -> Result<Vec<Option<Poly>>, GroupingError> {
+    if perturbed.samples.is_empty() {
+        return Ok(involved.iter().map(|(_, k)| snap(*k).map(Poly::constant)).collect());
+    }
+    let _ = model;
+    let monomials = &perturbed.monomials;
+    let fits = monomials.len();
+    let checks = perturbed.checks;
+    let mut which: Vec<usize> = involved.iter().map(|(b, _)| *b).collect();
+    which.push(c);
+    let kept: Vec<usize> = (0..involved.len()).collect();
+    let mut samples: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(perturbed.samples.len());
+    for (i, (values, standard)) in perturbed.samples.iter().enumerate() {
+        if i == 0 {
+            samples.push((values.clone(), involved.iter().map(|(_, k)| *k).collect()));
+            continue;
+        }
+        let w = sample_columns(standard, candidates, &which, values)?;
+        let kappa = least_squares(&w, &kept, &w.column(involved.len()).into_owned());
+        samples.push((values.clone(), kappa.iter().copied().collect()));
     }
     let basis = |values: &[f64]| -> Vec<f64> {
         monomials.iter().map(|m| m.iter().map(|&a| values[a]).product::<f64>()).collect()
     };
     let (fit_set, check_set) = samples.split_at(samples.len().saturating_sub(checks).max(1));
     let a = DMatrix::from_fn(fit_set.len(), fits, |r, k| basis(&fit_set[r].0)[k]);
+    let svd = a.svd(true, true);
     let mut out = Vec::with_capacity(involved.len());
-    for (pos, (_, k_nominal)) in involved.iter().enumerate() {
-        if nominal.is_empty() {
-            out.push(snap(*k_nominal).map(Poly::constant));
-            continue;
-        }
+    for (pos, _) in involved.iter().enumerate() {
         let rhs = DVector::from_iterator(fit_set.len(), fit_set.iter().map(|s| s.1[pos]));
-        let Some(coef) = a.clone().svd(true, true).solve(&rhs, 1e-12).ok() else {
+        let Some(coef) = svd.solve(&rhs, 1e-12).ok() else {
             out.push(None);
             continue;
         };
@@ -672,50 +712,85 @@ fn plain_parameter(p: &Poly) -> Option<usize> {
 }
 
 /// `Y_b β = Y π` at fresh random states; returns the largest relative residual, or an error above 1e-8.
-fn check(model: &SymbolicModel, robot: &Robot, g: &Grouping, seed: u64) -> Result<f64, GroupingError> {
+fn check(model: &impl StandardModel, robot: &Robot, g: &Grouping, seed: u64) -> Result<f64, GroupingError> {
     let mut rng = seeded(seed);
-    let beta: Vec<f64> = g.parameters.iter().map(|p| p.value).collect();
+    let n = model.dof();
+    let states: Vec<[Vec<f64>; 4]> = (0..20).map(|_| random_state(robot, &mut rng)).collect();
+    let standard = stacked(model, &states, None)?;
+    let pi = DVector::from_column_slice(model.parameters());
+    let full = &standard * &pi;
+    let base = g.stacked_base_regressor(model, &standard);
+    let beta = DVector::from_iterator(g.parameters.len(), g.parameters.iter().map(|p| p.value));
+    let reduced = &base * &beta;
     let mut worst: f64 = 0.0;
-    for _ in 0..20 {
-        let [q, qd, qrd, qrdd] = random_state(robot, &mut rng);
-        let env = model.env(&q, &qd, &qrd, &qrdd).map_err(|_| GroupingError::NoJoints)?;
-        let full: Vec<f64> = model.regressor.iter().map(|row| row.eval(&env, &model.parameters)).collect();
-        let base: Vec<f64> =
-            g.regressor.iter().map(|row| row.iter().zip(&beta).map(|(c, b)| c.eval(&env) * b).sum()).collect();
-        let num: f64 = full.iter().zip(&base).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
-        let den: f64 = full.iter().map(|a| a * a).sum::<f64>().sqrt().max(1e-9);
+    for s in 0..states.len() {
+        let (a, b) = (full.rows(s * n, n), reduced.rows(s * n, n));
+        let num = (a - b).norm();
+        let den = a.norm().max(1e-9);
         worst = worst.max(num / den);
     }
-    if worst > 1e-8 {
+    if !worst.is_finite() || worst > 1e-8 {
         return Err(GroupingError::CheckFailed { residual: worst });
     }
     Ok(worst)
 }
 
 impl Grouping {
+    /// The base regressor stacked like `standard` (the standard regressor over some states, description geometry).
+    pub fn stacked_base_regressor(&self, model: &impl StandardModel, standard: &DMatrix<f64>) -> DMatrix<f64> {
+        let env = Env::new().with(VarKind::Symbol, &model.symbols().values);
+        let mut w = DMatrix::<f64>::zeros(standard.nrows(), self.columns.len());
+        for (b, column) in self.columns.iter().enumerate() {
+            for (k, coeff) in column {
+                w.column_mut(b).axpy(coeff.eval(&env), &standard.column(*k), 1.0);
+            }
+        }
+        w
+    }
+
     /// Evaluates the base regressor `Y_b(q, q̇, q̇_r, q̈_r)` (n rows × B columns) with the model's symbol values.
     pub fn base_regressor(
         &self,
-        model: &SymbolicModel,
+        model: &impl StandardModel,
         q: &[f64],
         qd: &[f64],
         qrd: &[f64],
         qrdd: &[f64],
     ) -> Result<Vec<Vec<f64>>, crate::dynamics::ModelError> {
-        let env = model.env(q, qd, qrd, qrdd)?;
-        Ok(self.regressor.iter().map(|row| row.iter().map(|c| c.eval(&env)).collect()).collect())
+        let state = [q.to_vec(), qd.to_vec(), qrd.to_vec(), qrdd.to_vec()];
+        let standard = model.stacked_regressor(std::slice::from_ref(&state), None)?;
+        let w = self.stacked_base_regressor(model, &standard);
+        Ok(w.row_iter().map(|r| r.iter().copied().collect()).collect())
+    }
+
+    /// The base regressor as polynomials of the expanded model: `[i][b]` is row `i`, column `b`.
+    pub fn symbolic_regressor(&self, model: &SymbolicModel) -> Vec<Vec<Poly>> {
+        (0..model.dof())
+            .map(|i| {
+                self.columns
+                    .iter()
+                    .map(|column| {
+                        let mut col = Poly::zero();
+                        for (k, coeff) in column {
+                            col = col.add(&model.regressor[i].column(*k).mul(coeff));
+                        }
+                        col
+                    })
+                    .collect()
+            })
+            .collect()
     }
 
     /// The base parameter values `β = K π` for given standard parameter values.
-    pub fn base_values(&self, model: &SymbolicModel, standard: &[f64]) -> Vec<f64> {
-        let env = Env::new().with(VarKind::Param, standard).with(VarKind::Symbol, &model.symbols.values);
+    pub fn base_values(&self, model: &impl StandardModel, standard: &[f64]) -> Vec<f64> {
+        let env = Env::new().with(VarKind::Param, standard).with(VarKind::Symbol, &model.symbols().values);
         self.parameters.iter().map(|p| p.expression.eval(&env)).collect()
     }
 
     /// The matrix `K` (B × P) of `β = K π` at the description's geometry.
-    pub fn k_matrix(&self, model: &SymbolicModel) -> DMatrix<f64> {
-        let symbols = Env::new().with(VarKind::Symbol, &model.symbols.values);
-        let mut k = DMatrix::zeros(self.parameters.len(), model.layout.len());
+    pub fn k_matrix(&self, model: &impl StandardModel) -> DMatrix<f64> {
+        let symbols = Env::new().with(VarKind::Symbol, &model.symbols().values);
+        let mut k = DMatrix::zeros(self.parameters.len(), model.layout().len());
         for (b, p) in self.parameters.iter().enumerate() {
             if let Ok(lin) = LinExpr::collect(&p.expression) {
                 for (col, poly) in lin.columns() {
@@ -746,9 +821,9 @@ pub struct JointFrame {
 /// is `T(J_{j−1} ← J_j(q)) = X_j · Rz(q_j)` (revolute) or `X_j · Tz(q_j)` (prismatic), `J_{−1}` being the base frame.
 /// The closed-form base parameters of [`group_parameters`] are standard parameters of links in these frames, so a
 /// Newton–Euler recursion over this chain with those parameters reproduces the model.
-pub fn joint_frame_chain(model: &SymbolicModel, robot: &Robot) -> Vec<JointFrame> {
-    let sym = SymbolLookup(&model.symbols.names);
-    let env = Env::new().with(VarKind::Symbol, &model.symbols.values);
+pub fn joint_frame_chain(model: &impl StandardModel, robot: &Robot) -> Vec<JointFrame> {
+    let sym = SymbolLookup(&model.symbols().names);
+    let env = Env::new().with(VarKind::Symbol, &model.symbols().values);
     let frames: Vec<(Change, Change)> = (0..robot.dof()).map(|j| joint_frames(robot, j, &sym)).collect();
     let value = |t: &[Poly; 3]| -> [f64; 3] { std::array::from_fn(|i| t[i].eval(&env)) };
     (0..robot.dof())

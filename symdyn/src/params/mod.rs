@@ -22,7 +22,7 @@ pub mod grouping;
 
 use nalgebra::DMatrix;
 
-use crate::dynamics::SymbolicModel;
+use crate::dynamics::StandardModel;
 use crate::robot::Robot;
 use base_params::{BaseError, BaseOptions, NumericBase, numeric_base_parameters};
 use grouping::{BaseParameter, Grouping, GroupingError, GroupingOptions, group_parameters};
@@ -63,7 +63,7 @@ pub enum ParamsError {
 }
 
 /// Computes both reductions of `model` (derived from `robot`) and compares them.
-pub fn base_parameters(model: &SymbolicModel, robot: &Robot) -> Result<BaseParameters, ParamsError> {
+pub fn base_parameters(model: &impl StandardModel, robot: &Robot) -> Result<BaseParameters, ParamsError> {
     let numeric = numeric_base_parameters(model, robot, &BaseOptions::default())?;
     let grouping = group_parameters(model, robot, &GroupingOptions::default())?;
     let agreement = compare(&grouping.k_matrix(model), &numeric.k, numeric.tolerance);

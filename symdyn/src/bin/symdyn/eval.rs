@@ -1,10 +1,11 @@
-//! `symdyn eval`: the derived symbolic model evaluated at one state with the description's parameters.
+//! `symdyn eval`: the model evaluated at one state with the description's parameters, by the Newton–Euler
+//! recursions of [`NumericModel`] (nothing is expanded, so any chain length is fast).
 
 use std::io::Write;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use symdyn::dynamics::SymbolicModel;
+use symdyn::dynamics::NumericModel;
 use symdyn::robot::Robot;
 
 use crate::args::{RobotArgs, joint_vector};
@@ -51,12 +52,10 @@ pub struct Evaluation {
 pub fn run(args: &EvalArgs, out: &mut impl Write) -> Result<()> {
     let loaded = args.robot.load()?;
     let robot = if args.no_drives { loaded.without_drives() } else { loaded };
-    // Check the state before the (slower) derivation so that typing errors are reported at once.
     let q = joint_vector("--q", &args.q, &robot)?;
     let qd = joint_vector("--qd", &args.qd, &robot)?;
     let qdd = joint_vector("--qdd", &args.qdd, &robot)?;
-    let model =
-        SymbolicModel::derive(&robot).with_context(|| format!("cannot derive the model of `{}`", robot.name))?;
+    let model = NumericModel::new(&robot).with_context(|| format!("cannot set up the model of `{}`", robot.name))?;
     let evaluation = evaluate(&model, &q, &qd, &qdd).with_context(|| format!("cannot evaluate `{}`", robot.name))?;
     if args.json {
         serde_json::to_writer(&mut *out, &evaluation)?;
@@ -68,7 +67,7 @@ pub fn run(args: &EvalArgs, out: &mut impl Write) -> Result<()> {
 }
 
 /// Evaluates `H`, `C q̇`, `D` and `τ` with the model's own parameter values.
-pub fn evaluate(model: &SymbolicModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Evaluation> {
+pub fn evaluate(model: &NumericModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Evaluation> {
     let params = &model.parameters;
     let mass_matrix = model.mass_matrix(q, params)?;
     let c = model.coriolis_matrix(q, qd, params)?;

@@ -3,8 +3,8 @@
 use std::io::Write;
 
 use anyhow::{Context, Result};
-use symdyn::dynamics::SymbolicModel;
-use symdyn::params::graph::grouped_parameter_graph;
+use symdyn::dynamics::NumericModel;
+use symdyn::params::graph::numeric_parameter_graph;
 use symdyn::params::grouping::{GroupingOptions, group_parameters};
 
 use crate::args::RobotArgs;
@@ -31,13 +31,13 @@ pub struct GraphArgs {
     pub format: Format,
 }
 
-/// Derives the model and its closed-form base parameters and prints their graph.
+/// Computes the closed-form base parameters and prints their graph, read off the numeric model.
 pub fn run(args: &GraphArgs, out: &mut impl Write) -> Result<()> {
     let robot = args.robot.load()?;
-    let model = SymbolicModel::derive(&robot).context("cannot derive the model")?;
+    let model = NumericModel::new(&robot).context("cannot set up the model")?;
     let grouping =
         group_parameters(&model, &robot, &GroupingOptions::default()).context("cannot group the parameters")?;
-    let graph = grouped_parameter_graph(&model, &grouping);
+    let graph = numeric_parameter_graph(&model, &robot, &grouping).context("cannot evaluate the model")?;
     let text = match args.format {
         Format::Text => graph.to_text(),
         Format::Dot => graph.to_dot(),

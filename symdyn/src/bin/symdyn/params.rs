@@ -4,7 +4,7 @@ use std::io::Write;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use symdyn::dynamics::SymbolicModel;
+use symdyn::dynamics::NumericModel;
 use symdyn::expr::poly_to_string;
 use symdyn::params::base_params::{BaseOptions, numeric_base_parameters};
 use symdyn::params::{BaseParameters, base_parameters};
@@ -39,14 +39,14 @@ struct Document {
     parameters: Vec<Entry>,
 }
 
-/// Derives the model, computes both reductions and prints the base parameters.
+/// Sets up the model, computes both reductions and prints the base parameters.
 pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
     let robot = args.robot.load()?;
-    let model = SymbolicModel::derive(&robot).context("cannot derive the model")?;
+    let model = NumericModel::new(&robot).context("cannot set up the model")?;
     let base = base_parameters(&model, &robot).context("cannot compute the base parameters")?;
     // `inertial_base`: the same model with its drive terms removed, reduced numerically.
     let rigid = robot.without_drives();
-    let rigid_model = SymbolicModel::derive(&rigid).context("cannot derive the rigid-body model")?;
+    let rigid_model = NumericModel::new(&rigid).context("cannot set up the rigid-body model")?;
     let inertial = numeric_base_parameters(&rigid_model, &rigid, &BaseOptions::default())
         .context("cannot reduce the rigid-body model")?;
     for note in &base.agreement.notes {
@@ -67,7 +67,7 @@ pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
     writeln!(
         out,
         "robot: {} — {} standard parameters, {} base parameters ({} without the drive terms)",
-        model.name,
+        robot.name,
         model.layout.len(),
         base.numeric.base_count(),
         inertial.base_count()
@@ -97,7 +97,7 @@ pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
 
 /// The printed base parameters: the closed forms when they agree with the numeric reduction, the numeric
 /// combinations otherwise.
-fn entries(model: &SymbolicModel, base: &BaseParameters) -> Vec<Entry> {
+fn entries(model: &NumericModel, base: &BaseParameters) -> Vec<Entry> {
     if base.agree() {
         let names = model.names();
         base.parameters()
