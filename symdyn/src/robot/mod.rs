@@ -20,6 +20,7 @@ pub mod params;
 pub mod sampling;
 pub mod toml_format;
 pub mod urdf;
+mod urdf_prefilter;
 pub mod validate;
 
 pub use inertia::StandardInertia;

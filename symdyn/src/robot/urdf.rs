@@ -2,6 +2,17 @@
 //!
 //! [`from_urdf_str`] reads the file with `urdf-rs` and turns the kinematic tree into a [`Robot`].
 //!
+//! # What is ignored
+//! Only the links' `<inertial>` and the joints' `type`, `<parent>`, `<child>`, `<origin>`, `<axis>`, `<limit>`,
+//! `<dynamics>` and `<mimic>` enter the model. Like the ROS parser, the import does not let anything else stop a
+//! load: before `urdf-rs` sees the text, a prefilter (`urdf_prefilter.rs`) drops `<visual>`, `<collision>`,
+//! `<material>` (however incomplete, an empty `<texture />` included), `<gazebo>`, `<transmission>`,
+//! `<ros2_control>`, `<safety_controller>`, `<calibration>`, every element URDF does not define (at any depth, with
+//! its contents, so a `<joint>` inside `<transmission>` is not a joint), comments, processing instructions,
+//! namespace declarations and prefixed attributes, and the `effort`, `deceleration` and `jerk` of a `<limit>` (not
+//! read, so they may be missing or unusable). What is kept is passed on unchanged, with the checks below. The text
+//! must still be well-formed XML with a `<robot>` root; a violation is reported with its line.
+//!
 //! # The chain
 //! The chain runs from the base link ([`UrdfOptions::base`], default: the root of the tree) to the tip link
 //! ([`UrdfOptions::tip`], default: the only leaf below the base). Link frame `i` of the model is the URDF child frame
@@ -49,7 +60,13 @@
 //!
 //! # Messages
 //! Errors ([`DescriptionError::Urdf`], message shown after the file name):
-//! - ``malformed URDF: <parser message>`` (bad XML, unknown joint type, missing required attribute);
+//! - ``malformed URDF: <parser message> at line N`` for text that is not well-formed XML (``expected `</link>`, but
+//!   `</robot>` was found``, ``in `<plugin>`: an attribute value must be enclosed in `"` or `'` ``, …), also
+//!   ``start tag `<link>` at line N is not closed before the end of the file``, ``the root element is `<sdf>`, not
+//!   `<robot>`, at line N``, ``a second root element `<x>` after the end of `<robot>` at line N``, ``text outside
+//!   the `<robot>` element at line N``, ``no `<robot>` element``;
+//! - ``malformed URDF: <parser message>`` from `urdf-rs` (unknown joint type, missing required attribute, a number
+//!   that does not parse);
 //! - ``link `x` is defined twice``, ``joint `j` is defined twice``, ``joint `j`: parent link `x` is not defined``,
 //!   ``link `x` is the child of two joints, `j1` and `j2` ``, ``the joints form a cycle through link `x` ``;
 //! - ``the URDF has several root links (`a`, `b`): choose the base link``, ``base link `x` is not defined``;
@@ -81,6 +98,7 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::f64::consts::PI;
 
 use super::frames::axis_rotation;
+use super::urdf_prefilter;
 use super::{
     DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot, StandardInertia,
     Transform, Warning, exact_sin_cos,
@@ -122,7 +140,9 @@ pub fn from_urdf_str(
     origin: &str,
     options: &UrdfOptions,
 ) -> Result<(Robot, Vec<Warning>), DescriptionError> {
-    let urdf = urdf_rs::read_from_string(text).map_err(|e| urdf_error(origin, format!("malformed URDF: {e}")))?;
+    let malformed = |e: &dyn std::fmt::Display| urdf_error(origin, format!("malformed URDF: {e}"));
+    let dynamics_only = urdf_prefilter::prefilter(text).map_err(|e| malformed(&e))?;
+    let urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| malformed(&e))?;
     let tree = Tree::new(&urdf, origin)?;
     let base = tree.base(options.base.as_deref())?;
     let tip = tree.tip(base, options.tip.as_deref())?;
