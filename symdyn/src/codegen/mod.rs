@@ -30,7 +30,7 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::dynamics::{ModelError, NumericModel};
-use crate::params::grouping::{GroupingError, GroupingOptions, group_parameters, joint_frame_chain};
+use crate::params::grouping::{GroupingError, GroupingOptions, JointFrame, group_parameters, joint_frame_chain};
 use crate::robot::Robot;
 use builders::{JointSignals, LinkParameters};
 use emit::{Arg, Function, MathLib, Output};
@@ -57,6 +57,8 @@ pub struct Stats {
     /// Per function name (`inverse_dynamics`, `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
     /// `slotine_li_regressor`, `forward_dynamics`), its operation count.
     pub functions: BTreeMap<String, OpCount>,
+    /// The largest constant left out of the code as negligible ([`NEGLIGIBLE`]); `None` when nothing was dropped.
+    pub largest_dropped: Option<DroppedTerm>,
 }
 
 /// A generated model.
@@ -126,6 +128,8 @@ pub struct Built {
     pub model: NumericModel,
     /// Its closed-form base parameters (the `beta` of the functions).
     pub grouping: crate::params::grouping::Grouping,
+    /// The largest constant left out as negligible ([`NEGLIGIBLE`]), if any.
+    pub largest_dropped: Option<DroppedTerm>,
 }
 
 impl Built {
@@ -139,9 +143,10 @@ impl Built {
 pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     let model = NumericModel::new(robot)?;
     let grouping = group_parameters(&model, robot, &GroupingOptions::default())?;
-    let chain = joint_frame_chain(&model, robot);
+    let mut chain = joint_frame_chain(&model, robot);
     let (n, b, p) = (model.dof(), grouping.parameters.len(), model.layout.len());
-    let gravity = [robot.gravity[0].value, robot.gravity[1].value, robot.gravity[2].value];
+    let mut gravity = [robot.gravity[0].value, robot.gravity[1].value, robot.gravity[2].value];
+    let largest_dropped = drop_negligible(&mut chain, &mut gravity);
 
     let mut g = Graph::new();
     let motions = builders::motions(&mut g, &chain);
@@ -274,7 +279,51 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             output: Output::Vector(qdd_out),
         },
     ];
-    Ok(Built { graph: g, functions, model, grouping })
+    Ok(Built { graph: g, functions, model, grouping, largest_dropped })
+}
+
+/// Below this magnitude relative to its scale, a constant of the joint-frame chain is dropped from the generated code:
+/// a rotation entry relative to 1 (the length of the rows it belongs to), a translation component relative to the
+/// chain's length scale (the longest joint-frame translation), a gravity component relative to the gravity vector's
+/// length. Every product the recursions form with such an entry is then below `NEGLIGIBLE` of the expression it
+/// enters, so dropping all of them changes the model by a few `NEGLIGIBLE` relative at most.
+pub const NEGLIGIBLE: f64 = 1e-12;
+
+/// The largest constant dropped from generated code (see [`NEGLIGIBLE`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DroppedTerm {
+    /// Where: `rotation of joint 3, entry (1, 2)`, `translation of joint 2, component 1`, `gravity, component 0`.
+    pub place: String,
+    /// Its magnitude relative to its scale.
+    pub relative: f64,
+}
+
+/// Sets the negligible constants of `chain` and `gravity` to zero (see [`NEGLIGIBLE`]); returns the largest.
+fn drop_negligible(chain: &mut [JointFrame], gravity: &mut [f64; 3]) -> Option<DroppedTerm> {
+    let mut largest: Option<DroppedTerm> = None;
+    let mut consider = |x: &mut f64, scale: f64, place: &dyn Fn() -> String| {
+        if *x != 0.0 && scale > 0.0 && x.abs() <= NEGLIGIBLE * scale {
+            let relative = x.abs() / scale;
+            if largest.as_ref().is_none_or(|d| relative > d.relative) {
+                largest = Some(DroppedTerm { place: place(), relative });
+            }
+            *x = 0.0;
+        }
+    };
+    let length = chain.iter().map(|f| f.translation.iter().map(|t| t * t).sum::<f64>().sqrt()).fold(0.0, f64::max);
+    for (j, f) in chain.iter_mut().enumerate() {
+        for r in 0..3 {
+            for c in 0..3 {
+                consider(&mut f.rotation[r][c], 1.0, &|| format!("rotation of joint {}, entry ({r}, {c})", j + 1));
+            }
+            consider(&mut f.translation[r], length, &|| format!("translation of joint {}, component {r}", j + 1));
+        }
+    }
+    let g = gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for (k, x) in gravity.iter_mut().enumerate() {
+        consider(x, g, &|| format!("gravity, component {k}"));
+    }
+    largest
 }
 
 /// Generates the model of `robot`.
@@ -283,7 +332,7 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
     if !valid_type_name(&type_name) {
         return Err(CodegenError::TypeName(type_name));
     }
-    let Built { graph: g, functions, model, grouping } = build(robot)?;
+    let Built { graph: g, functions, model, grouping, largest_dropped } = build(robot)?;
     let (n, b, p) = (model.dof(), grouping.parameters.len(), model.layout.len());
     let math = if options.no_std { MathLib::Libm } else { MathLib::Std };
     let mut counts = BTreeMap::new();
@@ -295,7 +344,7 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
         }
         bodies.push(emit::function(&g, f, math));
     }
-    let stats = Stats { robot: robot.name.clone(), dof: n, base: b, functions: counts };
+    let stats = Stats { robot: robot.name.clone(), dof: n, base: b, functions: counts, largest_dropped };
 
     let ty = format_ident!("{}", type_name);
     let (nl, bl, pl) = (Literal::usize_unsuffixed(n), Literal::usize_unsuffixed(b), Literal::usize_unsuffixed(p));

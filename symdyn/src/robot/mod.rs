@@ -142,14 +142,27 @@ impl Transform {
     }
 }
 
-/// Sine and cosine of an angle, exact (0, ±1) when the angle is a multiple of π/2 to within 1e-12 rad.
+/// The relative rounding below which a published number is taken as exact: an angle within `ROUNDING · max(1, |kπ/2|)`
+/// of a multiple `kπ/2` of a right angle is that multiple, a vector component within `ROUNDING` of the vector's length
+/// is zero.
+///
+/// Why this size: vendors write right angles to 12 significant digits or fewer (`1.57079632679` is off by
+/// 4.9·10⁻¹² from π/2) and leave residues such as `6.12323e-17` (the cosine of π/2 in doubles); a number written to
+/// fewer digits (`1.5708`, off by 3.7·10⁻⁶) is a different angle and is used as written. Taking such a value as exact
+/// changes the model by at most about `ROUNDING` relative, well inside the 10⁻¹⁰ to which the generated code is checked
+/// against the numeric Newton–Euler recursion of the same file.
+pub const ROUNDING: f64 = 1e-11;
+
+/// Sine and cosine of an angle, exact (0, ±1) when the angle is a multiple of π/2 to within [`ROUNDING`]
+/// (relative to the multiple, at least 1).
 ///
 /// Description angles such as α = π/2 then give exact zeros, so that the symbolic model has no spurious
 /// 6e-17 terms.
 pub fn exact_sin_cos(angle: f64) -> (f64, f64) {
     let quarter = angle / std::f64::consts::FRAC_PI_2;
     let k = quarter.round();
-    if (angle - k * std::f64::consts::FRAC_PI_2).abs() < 1e-12 {
+    let exact = k * std::f64::consts::FRAC_PI_2;
+    if (angle - exact).abs() <= ROUNDING * exact.abs().max(1.0) {
         match (k as i64).rem_euclid(4) {
             0 => (0.0, 1.0),
             1 => (1.0, 0.0),

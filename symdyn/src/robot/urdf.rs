@@ -100,8 +100,8 @@ use std::f64::consts::PI;
 use super::frames::axis_rotation;
 use super::urdf_prefilter;
 use super::{
-    DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot, StandardInertia,
-    Transform, Warning, exact_sin_cos,
+    DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, ROUNDING, Robot,
+    StandardInertia, Transform, Warning, exact_sin_cos,
 };
 use urdf_rs::JointType;
 
@@ -142,7 +142,8 @@ pub fn from_urdf_str(
 ) -> Result<(Robot, Vec<Warning>), DescriptionError> {
     let malformed = |e: &dyn std::fmt::Display| urdf_error(origin, format!("malformed URDF: {e}"));
     let dynamics_only = urdf_prefilter::prefilter(text).map_err(|e| malformed(&e))?;
-    let urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| malformed(&e))?;
+    let mut urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| malformed(&e))?;
+    let snapped = snap_published_numbers(&mut urdf);
     let tree = Tree::new(&urdf, origin)?;
     let base = tree.base(options.base.as_deref())?;
     let tip = tree.tip(base, options.tip.as_deref())?;
@@ -157,6 +158,21 @@ pub fn from_urdf_str(
     };
     import.run(base, tip, &chain)?;
     import.warn_unused_lock_positions();
+    if !snapped.is_empty() {
+        const SHOWN: usize = 6;
+        let mut list = snapped.iter().take(SHOWN).cloned().collect::<Vec<_>>().join("; ");
+        if snapped.len() > SHOWN {
+            list.push_str(&format!("; and {} more", snapped.len() - SHOWN));
+        }
+        import.warnings.push(Warning {
+            file: origin.to_string(),
+            message: format!(
+                "{} number(s) taken as exact, being a multiple of π/2 or zero up to the rounding of their last \
+                 digits (relative {ROUNDING:e}): {list}",
+                snapped.len()
+            ),
+        });
+    }
     let robot = Robot {
         name: urdf.name.clone(),
         joints: import.joints,
@@ -179,6 +195,65 @@ fn type_name(t: &JointType) -> &'static str {
         JointType::Floating => "floating",
         JointType::Planar => "planar",
         JointType::Spherical => "spherical",
+    }
+}
+
+/// Makes exact what a file states up to rounding (see [`ROUNDING`]): origin angles (`rpy`) within it of a multiple
+/// of π/2 become that multiple, components of an `xyz` or an axis within it of the vector's length become zero.
+/// Returns one line per changed number, naming its place.
+fn snap_published_numbers(urdf: &mut urdf_rs::Robot) -> Vec<String> {
+    let mut changed = Vec::new();
+    let pose = |p: &mut urdf_rs::Pose, place: &str, changed: &mut Vec<String>| {
+        for (k, angle) in p.rpy.0.iter_mut().enumerate() {
+            if let Some(exact) = snap_angle(*angle).filter(|e| e != angle) {
+                changed.push(format!("{place} rpy[{k}] {angle} → {}", quarter_turns(exact)));
+                *angle = exact;
+            }
+        }
+        snap_vector(&mut p.xyz.0, &format!("{place} xyz"), changed);
+    };
+    for joint in &mut urdf.joints {
+        pose(&mut joint.origin, &format!("joint `{}` origin", joint.name), &mut changed);
+        snap_vector(&mut joint.axis.xyz.0, &format!("joint `{}` axis", joint.name), &mut changed);
+    }
+    for link in &mut urdf.links {
+        pose(&mut link.inertial.origin, &format!("link `{}` inertial origin", link.name), &mut changed);
+    }
+    changed
+}
+
+/// The multiple of π/2 within [`ROUNDING`] (relative) of `angle`, if any.
+fn snap_angle(angle: f64) -> Option<f64> {
+    let k = (angle / std::f64::consts::FRAC_PI_2).round();
+    let exact = k * std::f64::consts::FRAC_PI_2;
+    ((angle - exact).abs() <= ROUNDING * exact.abs().max(1.0)).then_some(exact)
+}
+
+/// `kπ/2` as text.
+fn quarter_turns(exact: f64) -> String {
+    let k = (exact / std::f64::consts::FRAC_PI_2).round() as i64;
+    match k {
+        0 => "0".into(),
+        1 => "π/2".into(),
+        -1 => "−π/2".into(),
+        2 => "π".into(),
+        -2 => "−π".into(),
+        k if k % 2 == 0 => format!("{}π", k / 2),
+        k => format!("{k}π/2"),
+    }
+}
+
+/// Zeroes the components of `v` within [`ROUNDING`] of its length.
+fn snap_vector(v: &mut [f64; 3], place: &str, changed: &mut Vec<String>) {
+    let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if !norm.is_finite() {
+        return;
+    }
+    for (k, x) in v.iter_mut().enumerate() {
+        if *x != 0.0 && x.abs() <= ROUNDING * norm {
+            changed.push(format!("{place}[{k}] {x:e} → 0"));
+            *x = 0.0;
+        }
     }
 }
 

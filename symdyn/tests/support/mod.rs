@@ -3,6 +3,9 @@
 //! Shared by the integration tests: the 6-DOF PUMA 560 built in code from the published parameters
 //! (shared/reference/puma560.md), independently of the shipped description files.
 
+pub mod chains;
+pub mod graph_eval;
+
 use std::f64::consts::FRAC_PI_2;
 
 use symdyn::robot::{

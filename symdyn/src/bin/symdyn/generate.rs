@@ -53,6 +53,16 @@ pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
             for (name, c) in &s.functions {
                 writeln!(out, "{:<22} {:>8} {:>8} {:>8}", name, c.add, c.mul, c.total)?;
             }
+            match &s.largest_dropped {
+                Some(d) => writeln!(
+                    out,
+                    "negligible constants dropped (below {:e} of their scale); the largest: {:.2e}, {}",
+                    symdyn::codegen::NEGLIGIBLE,
+                    d.relative,
+                    d.place
+                )?,
+                None => writeln!(out, "no constant dropped as negligible")?,
+            }
         }
     }
     Ok(())
