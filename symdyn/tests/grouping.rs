@@ -227,3 +227,34 @@ inertia = { about = "com", xx = 0.01, yy = 0.01, zz = 0.005 }
     let e = (&y * &pi - &yb * &beta).norm() / (&y * &pi).norm();
     assert!(e <= 1e-10, "Y_b β vs Y π: {e:e}");
 }
+
+/// The grouping run on the numeric model (recursions, nothing expanded) gives the same closed forms, names, values
+/// and exactness as on the expanded symbolic model, and the same numeric reduction, for every built-in robot.
+#[test]
+fn numeric_and_symbolic_models_give_the_same_closed_forms() {
+    use symdyn::dynamics::NumericModel;
+    for (name, robot) in cases() {
+        let symbolic = SymbolicModel::derive(&robot).unwrap();
+        let numeric = NumericModel::new(&robot).unwrap();
+        let from_symbolic = base_parameters(&symbolic, &robot).unwrap();
+        let from_numeric = base_parameters(&numeric, &robot).unwrap();
+        assert!(from_numeric.agree(), "{name}: {:?}", from_numeric.agreement.notes);
+        let names = symbolic.names();
+        let (a, b) = (from_symbolic.parameters(), from_numeric.parameters());
+        assert_eq!(a.len(), b.len(), "{name}: count");
+        for (x, y) in a.iter().zip(b) {
+            assert_eq!(x.name, y.name, "{name}");
+            assert_eq!(
+                poly_to_string(&x.expression, &names),
+                poly_to_string(&y.expression, &names),
+                "{name}: closed form of {}",
+                x.name
+            );
+            assert_eq!(x.exact, y.exact, "{name}: exactness of {}", x.name);
+            assert!((x.value - y.value).abs() <= 1e-12 * x.value.abs().max(1.0), "{name}: value of {}", x.name);
+        }
+        assert_eq!(from_symbolic.numeric.independent, from_numeric.numeric.independent, "{name}: numeric base");
+        let (ks, kn) = (&from_symbolic.numeric.k, &from_numeric.numeric.k);
+        assert!((ks - kn).amax() <= 1e-9 * ks.amax().max(1.0), "{name}: K differs");
+    }
+}

@@ -148,9 +148,10 @@ impl Transform {
 ///
 /// Why this size: vendors write right angles to 12 significant digits or fewer (`1.57079632679` is off by
 /// 4.9·10⁻¹² from π/2) and leave residues such as `6.12323e-17` (the cosine of π/2 in doubles); a number written to
-/// fewer digits (`1.5708`, off by 3.7·10⁻⁶) is a different angle and is used as written. Taking such a value as exact
-/// changes the model by at most about `ROUNDING` relative, well inside the 10⁻¹⁰ to which the generated code is checked
-/// against the numeric Newton–Euler recursion of the same file.
+/// fewer digits (`1.5708`, off by 3.7·10⁻⁶) is a different angle and is used as written. Taking such values as exact
+/// changes the model by a small multiple of `ROUNDING` relative: against Pinocchio reading the same files as written
+/// (`tests/independent/against_pinocchio.py`) the largest difference is 9·10⁻¹¹ of the largest torque, on a 7-joint
+/// Baxter arm with seven such right angles.
 pub const ROUNDING: f64 = 1e-11;
 
 /// Sine and cosine of an angle, exact (0, ±1) when the angle is a multiple of π/2 to within [`ROUNDING`]
