@@ -310,8 +310,21 @@ impl Robot {
     }
 
     /// Loads a robot by name from the built-in descriptions (`puma560`, …) or from a `.toml` / `.urdf` path.
-    /// URDF files take `base` and `tip` link names (defaults: the root and the only leaf).
+    /// URDF files take `base` and `tip` link names (defaults: the root and the only leaf); links off the chain get
+    /// the default treatment of [`urdf::UrdfOptions`]. The same as [`Robot::load_with`] with only `base` and `tip`
+    /// set.
     pub fn load(spec: &str, base: Option<&str>, tip: Option<&str>) -> Result<(Robot, Vec<Warning>), DescriptionError> {
+        let options =
+            urdf::UrdfOptions { base: base.map(str::to_string), tip: tip.map(str::to_string), ..Default::default() };
+        Robot::load_with(spec, &options)
+    }
+
+    /// Loads a robot by name from the built-in descriptions or from a `.toml` / `.urdf` path, a URDF file with the
+    /// given import options (chain ends, treatment of the joints off the chain, lock positions; see [`urdf`]).
+    ///
+    /// The options apply to URDF descriptions only: a TOML description has no tree to choose from and ignores them
+    /// (see [`Robot::is_urdf_spec`] to check first).
+    pub fn load_with(spec: &str, options: &urdf::UrdfOptions) -> Result<(Robot, Vec<Warning>), DescriptionError> {
         let (text, origin, is_urdf) = if let Some(builtin) = robots::get(spec) {
             (builtin.text.to_string(), builtin.file_name.to_string(), builtin.file_name.ends_with(".urdf"))
         } else {
@@ -324,18 +337,17 @@ impl Robot {
             }
             let text = std::fs::read_to_string(path)
                 .map_err(|e| DescriptionError::Io { file: spec.to_string(), message: e.to_string() })?;
-            let is_urdf = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
-            (text, spec.to_string(), is_urdf)
+            (text, spec.to_string(), Robot::is_urdf_spec(spec))
         };
-        if is_urdf {
-            let options = urdf::UrdfOptions {
-                base: base.map(str::to_string),
-                tip: tip.map(str::to_string),
-                ..Default::default()
-            };
-            urdf::from_urdf_str(&text, &origin, &options)
-        } else {
-            toml_format::parse(&text, &origin)
+        if is_urdf { urdf::from_urdf_str(&text, &origin, options) } else { toml_format::parse(&text, &origin) }
+    }
+
+    /// True when `spec`, as given to [`Robot::load_with`], names a URDF description: a built-in one, or a path whose
+    /// extension is `.urdf` (any case). The file itself is not read.
+    pub fn is_urdf_spec(spec: &str) -> bool {
+        match robots::get(spec) {
+            Some(builtin) => builtin.file_name.ends_with(".urdf"),
+            None => Path::new(spec).extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")),
         }
     }
 }

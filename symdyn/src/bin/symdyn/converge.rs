@@ -231,7 +231,7 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         );
     }
     let payload = args.payload.as_deref().map(|p| parse_payload(p, args.payload_inertia.as_deref())).transpose()?;
-    let robot = RobotArgs { robot: args.robot.clone(), base: None, tip: None }.load()?;
+    let robot = RobotArgs { robot: args.robot.clone(), ..RobotArgs::default() }.load()?;
     let strategy_text = match &args.strategy {
         Some(path) => Some((
             path.display().to_string(),
