@@ -83,6 +83,14 @@ pub fn christoffel_terms(h: &[LinExpr], n: usize) -> Vec<Vec<LinExpr>> {
         .collect()
 }
 
+/// One Christoffel term `D_ijk = ½ (∂D_ij/∂q_k + ∂D_ik/∂q_j − ∂D_jk/∂q_i)` of the packed inertia matrix `h` of an
+/// `n`-joint robot, computed on its own: the same value as `christoffel_terms(h, n)[i][packed_index(n, j, k)]`,
+/// without holding the derivative of every `D_ij` at once (which takes `n` times the memory of `h`).
+pub fn christoffel_term(h: &[LinExpr], n: usize, i: usize, j: usize, k: usize) -> LinExpr {
+    let d = |a: usize, b: usize, c: usize| h[packed_index(n, a, b)].d_dq(c);
+    d(i, j, k).add(&d(i, k, j)).sub(&d(j, k, i)).scale(0.5)
+}
+
 /// The gravity terms `D_i`.
 pub fn gravity_terms(kin: &Kinematics) -> Vec<LinExpr> {
     let n = kin.kinds.len();
