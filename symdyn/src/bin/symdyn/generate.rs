@@ -35,12 +35,14 @@ pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
     let robot = args.robot.load()?;
     let options = CodegenOptions { type_name: args.type_name.clone(), no_std: args.no_std };
     let generated = generate(&robot, &options).context("cannot generate the model")?;
-    let command = gen_command(args);
-    let code = render_file(&generated, &command);
-    if let Some(path) = &args.output {
-        std::fs::write(path, &code).with_context(|| format!("cannot write {}", path.display()))?;
-    } else if !args.stats {
-        out.write_all(code.as_bytes())?;
+    // Formatting the code is most of the time on big models: only when it is written somewhere.
+    if args.output.is_some() || !args.stats {
+        let code = render_file(&generated, &gen_command(args));
+        if let Some(path) = &args.output {
+            std::fs::write(path, &code).with_context(|| format!("cannot write {}", path.display()))?;
+        } else {
+            out.write_all(code.as_bytes())?;
+        }
     }
     if args.stats {
         if args.json {
