@@ -7,7 +7,7 @@ use symdyn::dynamics::rnea;
 use symdyn::robot::Robot;
 
 mod command;
-use command::{assert_fails_with, stderr, stdout, symdyn};
+use command::{assert_fails_with, numbers, stderr, stdout, symdyn};
 
 /// A PUMA 560 state with every velocity nonzero, so that viscous and Coulomb friction contribute.
 const Q: &str = "0.3,-0.7,1.1,-0.4,0.9,-1.3";
@@ -28,16 +28,6 @@ fn eval_json(robot: &str, extra: &[&str]) -> serde_json::Value {
         .unwrap_or_else(|e| panic!("stdout is not one JSON value ({e}):\n{}", stdout(&out)));
     assert!(value.is_object(), "want a JSON object, got {value}");
     value
-}
-
-/// The numbers of a JSON array.
-fn numbers(value: &serde_json::Value, key: &str) -> Vec<f64> {
-    value[key]
-        .as_array()
-        .unwrap_or_else(|| panic!("`{key}` is not an array: {value}"))
-        .iter()
-        .map(|x| x.as_f64().unwrap_or_else(|| panic!("`{key}` has a non-number {x}")))
-        .collect()
 }
 
 /// Asserts `got ≈ want` entry by entry, relative to the largest entry of `want`.
@@ -292,8 +282,10 @@ fn gen_stats_json_has_exactly_the_documented_shape() {
         serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("not one JSON object ({e}): {text}"));
     let mut keys: Vec<&str> = v.as_object().expect("an object").keys().map(String::as_str).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["base", "dof", "functions", "robot"]);
+    assert_eq!(keys, ["base", "dof", "functions", "largest_dropped", "robot"]);
     assert_eq!((v["robot"].as_str(), v["dof"].as_u64(), v["base"].as_u64()), (Some("scara"), Some(4), Some(15)));
+    // The SCARA's description is exact: nothing is dropped as negligible.
+    assert!(v["largest_dropped"].is_null(), "{}", v["largest_dropped"]);
     let mut names: Vec<&str> = v["functions"].as_object().expect("functions").keys().map(String::as_str).collect();
     names.sort_unstable();
     assert_eq!(
@@ -311,6 +303,27 @@ fn gen_stats_json_has_exactly_the_documented_shape() {
         let (add, mul, total) = (c["add"].as_u64().unwrap(), c["mul"].as_u64().unwrap(), c["total"].as_u64().unwrap());
         assert_eq!(add + mul, total, "{name}: {c}");
     }
+}
+
+/// A residue far below the chain's length scale is dropped from the code and reported, with its place.
+#[test]
+fn gen_stats_reports_the_largest_dropped_constant() {
+    let dir = std::env::temp_dir().join(format!("symdyn-gen-dropped-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("residue.toml");
+    let text = robots::get("puma560_3dof").expect("built-in").text.replacen("d = 0.0", "d = 4e-16", 1);
+    std::fs::write(&file, text).unwrap();
+    let path = file.to_str().unwrap();
+    let out = symdyn(&["gen", path, "--stats", "--json"]);
+    assert!(out.status.success(), "gen failed: {}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_str(stdout(&out).trim()).expect("one JSON object");
+    let dropped = &v["largest_dropped"];
+    let relative = dropped["relative"].as_f64().unwrap_or_else(|| panic!("no relative size: {v}"));
+    assert!(relative > 0.0 && relative <= 1e-12, "{dropped}");
+    assert!(dropped["place"].as_str().unwrap().contains("translation of joint"), "{dropped}");
+    let text = stdout(&symdyn(&["gen", path, "--stats"]));
+    assert!(text.contains("negligible constants dropped (below 1e-12 of their scale); the largest:"), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -9,7 +9,7 @@ use symdyn::robot::Robot;
 use symdyn::robot::urdf::{OffChain, UrdfOptions};
 
 mod command;
-use command::{TempDir, assert_fails_with, stderr, stdout, symdyn};
+use command::{TempDir, assert_fails_with, numbers, stderr, stdout, symdyn};
 
 /// A 3-joint arm (revolute, revolute, prismatic) whose hand carries two prismatic fingers off the chain, limits
 /// [0, 0.04] m; the chain ends at the hand, which is not a leaf, so every command names it with `--tip hand`.
@@ -93,16 +93,6 @@ fn eval_json(path: &str, extra: &[&str]) -> (serde_json::Value, String) {
     let value: serde_json::Value = serde_json::from_str(&stdout(&out))
         .unwrap_or_else(|e| panic!("stdout is not one JSON value ({e}):\n{}", stdout(&out)));
     (value, stderr(&out))
-}
-
-/// The numbers of a JSON array.
-fn numbers(value: &serde_json::Value, key: &str) -> Vec<f64> {
-    value[key]
-        .as_array()
-        .unwrap_or_else(|| panic!("`{key}` is not an array: {value}"))
-        .iter()
-        .map(|x| x.as_f64().unwrap_or_else(|| panic!("`{key}` has a non-number {x}")))
-        .collect()
 }
 
 /// The robot the library loads from `path` with the chain ending at the hand and the given off-chain treatment.

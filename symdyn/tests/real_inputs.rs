@@ -125,3 +125,29 @@ fn negligible_constants_are_dropped_and_reported() {
     let (clean, _) = Robot::from_toml_str(&chain_toml(4, 4), "clean.toml").unwrap();
     assert_eq!(generate(&clean, &CodegenOptions::default()).unwrap().stats.largest_dropped, None);
 }
+
+/// A TOML twist written to 12 digits is a right angle and said so; one written to 5 digits is a different angle.
+#[test]
+fn toml_angles_rounded_in_the_last_digits_are_exact_and_reported() {
+    let two_link = |alpha: &str| {
+        format!(
+            "name = \"two\"\nconvention = \"standard\"\n\n[[joint]]\ntype = \"revolute\"\na = 0.3\nalpha = {alpha}\nd = 0.1\n\
+             [joint.link]\nmass = 1.0\ncom = [0.1, 0.0, 0.0]\ninertia = {{ about = \"com\", xx = 0.01, yy = 0.01, zz = 0.01 }}\n\n\
+             [[joint]]\ntype = \"revolute\"\na = 0.2\nalpha = 0.0\nd = 0.0\n\
+             [joint.link]\nmass = 1.0\ncom = [0.1, 0.0, 0.0]\ninertia = {{ about = \"com\", xx = 0.01, yy = 0.01, zz = 0.01 }}\n"
+        )
+    };
+    let (rounded, warnings) = Robot::from_toml_str(&two_link("1.57079632679"), "rounded.toml").unwrap();
+    let report: Vec<&Warning> = warnings.iter().filter(|w| w.message.contains("taken as exactly π/2")).collect();
+    assert_eq!(report.len(), 1, "{warnings:?}");
+    assert!(report[0].message.contains("joint 1 (`q1`): alpha = 1.57079632679"), "{}", report[0]);
+    let (exact, _) = Robot::from_toml_str(&two_link("\"pi/2\""), "exact.toml").unwrap();
+    let (five, warnings) = Robot::from_toml_str(&two_link("1.5708"), "five.toml").unwrap();
+    assert!(warnings.iter().all(|w| !w.message.contains("taken as exactly")), "{warnings:?}");
+    let (q, qd, qdd) = ([0.4, -0.3], [0.7, 0.2], [0.1, -0.5]);
+    let tau = |r: &Robot| rnea::inverse_dynamics(r, &q, &qd, &qdd).unwrap();
+    assert_eq!(tau(&rounded), tau(&exact), "the rounded right angle is the exact one");
+    assert!(tau(&five) != tau(&exact), "1.5708 is used as written");
+    check_model(&rounded, 10);
+    check_model(&five, 10);
+}

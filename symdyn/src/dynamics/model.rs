@@ -135,10 +135,7 @@ impl SymbolicModel {
 
     /// Names for printing: the geometric symbols and the standard parameters.
     pub fn names(&self) -> Names {
-        Names {
-            symbols: self.symbols.names.clone(),
-            params: self.layout.parameters.iter().map(|p| p.name.clone()).collect(),
-        }
+        names_of(&self.symbols, &self.layout)
     }
 
     /// `D_ij`.
@@ -152,13 +149,7 @@ impl SymbolicModel {
     }
 
     fn check(&self, name: &'static str, v: &[f64]) -> Result<(), ModelError> {
-        if v.len() != self.dof() {
-            return Err(ModelError::Length { name, got: v.len(), want: self.dof() });
-        }
-        if let Some((i, &x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(ModelError::NotFinite { name, index: i + 1, value: x });
-        }
-        Ok(())
+        check_joint_vector(name, v, self.dof())
     }
 
     fn check_params(&self, params: &[f64]) -> Result<(), ModelError> {
@@ -285,6 +276,22 @@ impl SymbolicModel {
             .map(|(&v, p)| if matches!(p.kind, ParameterKind::Inertial { .. }) { v } else { 0.0 })
             .collect()
     }
+}
+
+/// Names for printing a model: its geometric symbols and standard parameters.
+pub(crate) fn names_of(symbols: &SymbolTable, layout: &ParameterLayout) -> Names {
+    Names { symbols: symbols.names.clone(), params: layout.parameters.iter().map(|p| p.name.clone()).collect() }
+}
+
+/// A joint vector `name` has one finite entry per joint.
+pub(crate) fn check_joint_vector(name: &'static str, v: &[f64], dof: usize) -> Result<(), ModelError> {
+    if v.len() != dof {
+        return Err(ModelError::Length { name, got: v.len(), want: dof });
+    }
+    if let Some((i, &x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(ModelError::NotFinite { name, index: i + 1, value: x });
+    }
+    Ok(())
 }
 
 /// `sign(x)` with `sign(0) = 0`.

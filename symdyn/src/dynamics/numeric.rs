@@ -102,10 +102,7 @@ impl NumericModel {
 
     /// Names for printing: the geometric symbols and the standard parameters.
     pub fn names(&self) -> crate::expr::Names {
-        crate::expr::Names {
-            symbols: self.symbols.names.clone(),
-            params: self.layout.parameters.iter().map(|p| p.name.clone()).collect(),
-        }
+        super::model::names_of(&self.symbols, &self.layout)
     }
 
     /// The description with the geometric symbols set to `values` (order of [`NumericModel::symbols`]).
@@ -130,13 +127,7 @@ impl NumericModel {
     }
 
     fn check(&self, name: &'static str, v: &[f64]) -> Result<(), ModelError> {
-        if v.len() != self.dof() {
-            return Err(ModelError::Length { name, got: v.len(), want: self.dof() });
-        }
-        if let Some((i, &x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(ModelError::NotFinite { name, index: i + 1, value: x });
-        }
-        Ok(())
+        super::model::check_joint_vector(name, v, self.dof())
     }
 
     /// The Slotine–Li regressor `Y(q, q̇, q̇_r, q̈_r)` over the standard parameters: `n` rows of

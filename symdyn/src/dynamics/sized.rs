@@ -209,10 +209,7 @@ impl BoundedModel {
 
     /// Names for printing: the geometric symbols and the standard parameters.
     pub fn names(&self) -> Names {
-        Names {
-            symbols: self.symbols.names.clone(),
-            params: self.layout.parameters.iter().map(|p| p.name.clone()).collect(),
-        }
+        super::model::names_of(&self.symbols, &self.layout)
     }
 
     /// `D_ij`; `None` when the inertia terms were not derived.

@@ -154,6 +154,27 @@ impl Transform {
 /// Baxter arm with seven such right angles.
 pub const ROUNDING: f64 = 1e-11;
 
+/// The multiple of π/2 within [`ROUNDING`] (relative) of `angle`, if any.
+pub(crate) fn snap_angle(angle: f64) -> Option<f64> {
+    let k = (angle / std::f64::consts::FRAC_PI_2).round();
+    let exact = k * std::f64::consts::FRAC_PI_2;
+    ((angle - exact).abs() <= ROUNDING * exact.abs().max(1.0)).then_some(exact)
+}
+
+/// `kπ/2` as text.
+pub(crate) fn quarter_turns(exact: f64) -> String {
+    let k = (exact / std::f64::consts::FRAC_PI_2).round() as i64;
+    match k {
+        0 => "0".into(),
+        1 => "π/2".into(),
+        -1 => "−π/2".into(),
+        2 => "π".into(),
+        -2 => "−π".into(),
+        k if k % 2 == 0 => format!("{}π", k / 2),
+        k => format!("{k}π/2"),
+    }
+}
+
 /// Sine and cosine of an angle, exact (0, ±1) when the angle is a multiple of π/2 to within [`ROUNDING`]
 /// (relative to the multiple, at least 1).
 ///

@@ -366,7 +366,25 @@ fn build_joint(
         theta,
     };
     let limits = limits(js, kind, ctx)?;
-    let (inertia, warnings) = link(&js.link, ctx)?;
+    let (inertia, mut warnings) = link(&js.link, ctx)?;
+    // A number that is a right angle up to the rounding of its last digits enters the model as exact: say so.
+    for (name, spec) in [("alpha", Some(&js.alpha)), ("theta", js.theta.as_ref())] {
+        if let Some(GeomSpec::Number(v)) = spec
+            && let Some(exact) = super::snap_angle(*v).filter(|e| e != v)
+        {
+            warnings.push(Warning {
+                file: ctx.file.to_string(),
+                message: format!(
+                    "joint {} (`{}`): {name} = {v} taken as exactly {} (it differs only by the rounding of its \
+                     last digits, relative {:e})",
+                    ctx.joint,
+                    ctx.joint_name,
+                    super::quarter_turns(exact),
+                    super::ROUNDING
+                ),
+            });
+        }
+    }
     let drive = drive(js.drive.as_ref(), ctx)?;
     let joint = Joint {
         name: ctx.joint_name.to_string(),

@@ -93,6 +93,10 @@
 //! - ``joint `j` (off the chain, on link `hand`): dropped, with links `finger`, `pad` ``;
 //! - ``joint `j` (off the chain, on link `base`): ignored with the links behind it, which belong to the base``;
 //! - ``lock position for `j`: no such locked off-chain joint: ignored``.
+//! - ``3 number(s) taken as exact, differing from a multiple of π/2 or from zero only by the rounding of their last
+//!   digits (relative 1e-11): joint `j2` origin rpy[0] -1.57079632679 → −π/2; joint `j4` axis[0] 6.12323e-17 → 0; …``
+//!   (one warning for the whole file, see [`ROUNDING`](super::ROUNDING)); a value farther from the right angle
+//!   (`1.5708`) is used as written.
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::f64::consts::PI;
@@ -101,7 +105,7 @@ use super::frames::axis_rotation;
 use super::urdf_prefilter;
 use super::{
     DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, ROUNDING, Robot,
-    StandardInertia, Transform, Warning, exact_sin_cos,
+    StandardInertia, Transform, Warning, exact_sin_cos, quarter_turns, snap_angle,
 };
 use urdf_rs::JointType;
 
@@ -167,8 +171,8 @@ pub fn from_urdf_str(
         import.warnings.push(Warning {
             file: origin.to_string(),
             message: format!(
-                "{} number(s) taken as exact, being a multiple of π/2 or zero up to the rounding of their last \
-                 digits (relative {ROUNDING:e}): {list}",
+                "{} number(s) taken as exact, differing from a multiple of π/2 or from zero only by the \
+                 rounding of their last digits (relative {ROUNDING:e}): {list}",
                 snapped.len()
             ),
         });
@@ -220,27 +224,6 @@ fn snap_published_numbers(urdf: &mut urdf_rs::Robot) -> Vec<String> {
         pose(&mut link.inertial.origin, &format!("link `{}` inertial origin", link.name), &mut changed);
     }
     changed
-}
-
-/// The multiple of π/2 within [`ROUNDING`] (relative) of `angle`, if any.
-fn snap_angle(angle: f64) -> Option<f64> {
-    let k = (angle / std::f64::consts::FRAC_PI_2).round();
-    let exact = k * std::f64::consts::FRAC_PI_2;
-    ((angle - exact).abs() <= ROUNDING * exact.abs().max(1.0)).then_some(exact)
-}
-
-/// `kπ/2` as text.
-fn quarter_turns(exact: f64) -> String {
-    let k = (exact / std::f64::consts::FRAC_PI_2).round() as i64;
-    match k {
-        0 => "0".into(),
-        1 => "π/2".into(),
-        -1 => "−π/2".into(),
-        2 => "π".into(),
-        -2 => "−π".into(),
-        k if k % 2 == 0 => format!("{}π", k / 2),
-        k => format!("{k}π/2"),
-    }
 }
 
 /// Zeroes the components of `v` within [`ROUNDING`] of its length.

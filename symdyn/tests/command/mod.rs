@@ -55,3 +55,13 @@ impl Drop for TempDir {
         let _ = std::fs::remove_dir_all(&self.0);
     }
 }
+
+/// The numbers of a JSON array.
+pub fn numbers(value: &serde_json::Value, key: &str) -> Vec<f64> {
+    value[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("`{key}` is not an array: {value}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap_or_else(|| panic!("`{key}` has a non-number {x}")))
+        .collect()
+}
