@@ -11,6 +11,18 @@
 
 #![no_std]
 
+/// `sign(x)` with `sign(0) = 0` (unlike `f64::signum`, which gives 1 at +0): the Coulomb term of every model, the
+/// symbolic one, the numeric recursions and the identification's friction columns alike. NaN gives 0.
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
 /// A robot dynamic model in base-parameter form (see `symdyn::codegen`).
 pub trait RobotModel<const N: usize, const B: usize> {
     /// The robot's name.

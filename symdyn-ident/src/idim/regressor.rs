@@ -55,20 +55,9 @@ impl FrictionKind {
     pub fn value(self, qd: f64) -> f64 {
         match self {
             FrictionKind::Viscous => qd,
-            FrictionKind::Coulomb => sign(qd),
+            FrictionKind::Coulomb => symdyn_model::sign(qd),
             FrictionKind::Offset => 1.0,
         }
-    }
-}
-
-/// `sign(x)` with `sign(0) = 0`, as in the generated models.
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
     }
 }
 

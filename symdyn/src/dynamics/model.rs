@@ -294,16 +294,8 @@ pub(crate) fn check_joint_vector(name: &'static str, v: &[f64], dof: usize) -> R
     Ok(())
 }
 
-/// `sign(x)` with `sign(0) = 0`.
-pub fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
+/// `sign(x)` with `sign(0) = 0` (one definition, in the runtime crate).
+pub use symdyn_model::sign;
 
 impl super::numeric::StandardModel for SymbolicModel {
     fn name(&self) -> &str {

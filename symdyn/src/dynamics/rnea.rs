@@ -337,15 +337,7 @@ fn add_drive_torques(robot: &Robot, qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
             tau[i] += d.viscous * qd[i];
         }
         if terms.coulomb {
-            // f64::signum(0.0) is 1: the model's sign(0) is 0.
-            let sign = if qd[i] > 0.0 {
-                1.0
-            } else if qd[i] < 0.0 {
-                -1.0
-            } else {
-                0.0
-            };
-            tau[i] += d.coulomb * sign;
+            tau[i] += d.coulomb * symdyn_model::sign(qd[i]);
         }
         if terms.offset {
             tau[i] += d.offset;
