@@ -52,6 +52,8 @@ pub struct NumericModel {
     pub parameters: Vec<f64>,
     /// Geometric symbols and their values (the same table, in the same order, as the symbolic derivation's).
     pub symbols: SymbolTable,
+    /// Per joint, the columns of its drive parameters `[IA, FV, FC, FO]` (looked up once, not at every state).
+    drive_columns: Vec<[Option<usize>; 4]>,
 }
 
 /// One joint's fixed data in link coordinates: motion subspace `S = (s_w, s_v)`.
@@ -92,7 +94,18 @@ impl NumericModel {
         let layout = robot.parameter_layout();
         let parameters = layout.values(robot);
         let symbols = symbol_table(robot)?;
-        Ok(NumericModel { robot: robot.clone(), layout, parameters, symbols })
+        let drive_columns = (0..robot.dof())
+            .map(|joint| {
+                [
+                    ParameterKind::Armature { joint },
+                    ParameterKind::Viscous { joint },
+                    ParameterKind::Coulomb { joint },
+                    ParameterKind::Offset { joint },
+                ]
+                .map(|kind| layout.index_of(kind))
+            })
+            .collect();
+        Ok(NumericModel { robot: robot.clone(), layout, parameters, symbols, drive_columns })
     }
 
     /// Number of joints.
@@ -144,7 +157,7 @@ impl NumericModel {
         }
         let (n, p) = (self.dof(), self.layout.len());
         let mut out = vec![0.0; n * p];
-        regressor_into(&self.robot, &self.layout, q, qd, qrd, qrdd, &mut out);
+        self.regressor_into(&self.robot, self.gravity(), [q, qd, qrd, qrdd], &mut out);
         Ok(out.chunks(p).map(<[f64]>::to_vec).collect())
     }
 
@@ -156,50 +169,46 @@ impl NumericModel {
     }
 
     /// `H(q)` (armature included when the model has it), row-major `n × n`: column `j` is `Y(q, 0, 0, e_j) π`
-    /// without the gravity and drive columns that do not multiply `q̈_r`.
+    /// without gravity and without the drive columns that do not multiply `q̈_r`.
     pub fn mass_matrix(&self, q: &[f64], params: &[f64]) -> Result<Vec<Vec<f64>>, ModelError> {
-        self.check_params(params)?;
         self.check("q", q)?;
-        let n = self.dof();
-        let rigid = self.without_gravity_and_friction(params);
-        let zeros = vec![0.0; n];
-        let mut h = vec![vec![0.0; n]; n];
-        let robot = self.zero_gravity();
-        let p = self.layout.len();
-        let mut out = vec![0.0; n * p];
-        for j in 0..n {
-            let mut e = zeros.clone();
-            e[j] = 1.0;
-            regressor_into(&robot, &self.layout, q, &zeros, &zeros, &e, &mut out);
-            for i in 0..n {
-                h[i][j] = out[i * p..(i + 1) * p].iter().zip(&rigid).map(|(a, b)| a * b).sum();
-            }
-        }
-        Ok(h)
+        let zeros = vec![0.0; self.dof()];
+        self.unit_columns(q, &zeros, true, params)
     }
 
     /// The Coriolis/centripetal matrix `C(q, q̇)` in Christoffel form, row-major: column `j` is `Y(q, q̇, e_j, 0) π`
     /// without gravity and drive terms.
     pub fn coriolis_matrix(&self, q: &[f64], qd: &[f64], params: &[f64]) -> Result<Vec<Vec<f64>>, ModelError> {
-        self.check_params(params)?;
         self.check("q", q)?;
         self.check("qd", qd)?;
-        let n = self.dof();
-        let rigid = self.without_gravity_and_friction(params);
+        self.unit_columns(q, qd, false, params)
+    }
+
+    /// Column `j` of `Y(q, q̇, e_j, 0) π` (`acceleration` false) or `Y(q, q̇, 0, e_j) π` (true), without gravity and
+    /// with the drive parameters other than the armature left out.
+    fn unit_columns(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        acceleration: bool,
+        params: &[f64],
+    ) -> Result<Vec<Vec<f64>>, ModelError> {
+        self.check_params(params)?;
+        let (n, p) = (self.dof(), self.layout.len());
+        let rigid = self.without_friction(params);
         let zeros = vec![0.0; n];
-        let robot = self.zero_gravity();
-        let p = self.layout.len();
         let mut out = vec![0.0; n * p];
-        let mut c = vec![vec![0.0; n]; n];
+        let mut m = vec![vec![0.0; n]; n];
         for j in 0..n {
             let mut e = zeros.clone();
             e[j] = 1.0;
-            regressor_into(&robot, &self.layout, q, qd, &e, &zeros, &mut out);
+            let (qrd, qrdd) = if acceleration { (&zeros, &e) } else { (&e, &zeros) };
+            self.regressor_into(&self.robot, [0.0; 3], [q, qd, qrd, qrdd], &mut out);
             for i in 0..n {
-                c[i][j] = out[i * p..(i + 1) * p].iter().zip(&rigid).map(|(a, b)| a * b).sum();
+                m[i][j] = out[i * p..(i + 1) * p].iter().zip(&rigid).map(|(a, b)| a * b).sum();
             }
         }
-        Ok(c)
+        Ok(m)
     }
 
     /// The gravity torques `D(q)` (no drive terms).
@@ -208,7 +217,7 @@ impl NumericModel {
         self.check("q", q)?;
         let n = self.dof();
         let zeros = vec![0.0; n];
-        let rigid = self.without_gravity_and_friction(params);
+        let rigid = self.without_friction(params);
         let y = self.slotine_li_regressor(q, &zeros, &zeros, &zeros)?;
         Ok(y.iter().map(|row| row.iter().zip(&rigid).map(|(a, b)| a * b).sum()).collect())
     }
@@ -221,7 +230,7 @@ impl NumericModel {
     }
 
     /// The parameters with the drive terms that are not an armature set to zero.
-    fn without_gravity_and_friction(&self, params: &[f64]) -> Vec<f64> {
+    fn without_friction(&self, params: &[f64]) -> Vec<f64> {
         params
             .iter()
             .zip(&self.layout.parameters)
@@ -232,12 +241,40 @@ impl NumericModel {
             .collect()
     }
 
-    fn zero_gravity(&self) -> Robot {
-        let mut robot = self.robot.clone();
-        for g in &mut robot.gravity {
-            g.value = 0.0;
+    /// The description's gravity vector (base frame).
+    fn gravity(&self) -> [f64; 3] {
+        self.robot.gravity.each_ref().map(|g| g.value)
+    }
+
+    /// [`StandardModel::stacked_regressor`], with the gravity vector `gravity` in place of the description's when
+    /// given.
+    pub(crate) fn stacked_regressor_with_gravity(
+        &self,
+        states: &[[Vec<f64>; 4]],
+        symbols: Option<&[f64]>,
+        gravity: Option<[f64; 3]>,
+    ) -> Result<DMatrix<f64>, ModelError> {
+        let robot = match symbols {
+            Some(values) => std::borrow::Cow::Owned(self.robot_with_symbols(values)),
+            None => std::borrow::Cow::Borrowed(&self.robot),
+        };
+        // Gravity entries named as symbols take their new values with the rest of the geometry.
+        let gravity = gravity.unwrap_or_else(|| robot.gravity.each_ref().map(|g| g.value));
+        let (n, p) = (self.dof(), self.layout.len());
+        let mut w = DMatrix::<f64>::zeros(states.len() * n, p);
+        let mut out = vec![0.0; n * p];
+        for (s, [q, qd, qrd, qrdd]) in states.iter().enumerate() {
+            for (name, v) in [("q", q), ("qd", qd), ("qrd", qrd), ("qrdd", qrdd)] {
+                self.check(name, v)?;
+            }
+            self.regressor_into(&robot, gravity, [q, qd, qrd, qrdd], &mut out);
+            for i in 0..n {
+                for k in 0..p {
+                    w[(s * n + i, k)] = out[i * p + k];
+                }
+            }
         }
-        robot
+        Ok(w)
     }
 }
 
@@ -258,117 +295,88 @@ impl StandardModel for NumericModel {
         &self.symbols
     }
     fn stacked_regressor(&self, states: &[[Vec<f64>; 4]], symbols: Option<&[f64]>) -> Result<DMatrix<f64>, ModelError> {
-        let robot = match symbols {
-            Some(values) => self.robot_with_symbols(values),
-            None => self.robot.clone(),
-        };
-        let (n, p) = (self.dof(), self.layout.len());
-        let mut w = DMatrix::<f64>::zeros(states.len() * n, p);
-        let mut out = vec![0.0; n * p];
-        for (s, [q, qd, qrd, qrdd]) in states.iter().enumerate() {
-            for (name, v) in [("q", q), ("qd", qd), ("qrd", qrd), ("qrdd", qrdd)] {
-                self.check(name, v)?;
-            }
-            regressor_into(&robot, &self.layout, q, qd, qrd, qrdd, &mut out);
-            for i in 0..n {
-                for k in 0..p {
-                    w[(s * n + i, k)] = out[i * p + k];
-                }
-            }
-        }
-        Ok(w)
+        self.stacked_regressor_with_gravity(states, symbols, None)
     }
 }
 
-/// The regressor of `robot` at one state, row-major `n × layout.len()`, written to `out` (inputs checked).
-fn regressor_into(
-    robot: &Robot,
-    layout: &ParameterLayout,
-    q: &[f64],
-    qd: &[f64],
-    qrd: &[f64],
-    qrdd: &[f64],
-    out: &mut [f64],
-) {
-    let n = robot.dof();
-    let p = layout.len();
-    out.iter_mut().for_each(|x| *x = 0.0);
-    let g = [robot.gravity[0].value, robot.gravity[1].value, robot.gravity[2].value];
-    let zero = Vector3::zeros();
-    let mut v: Spatial = (zero, zero);
-    let mut vr: Spatial = (zero, zero);
-    let mut ar: Spatial = (zero, -Vector3::from(g));
-    let mut rotations = Vec::with_capacity(n);
-    let mut translations = Vec::with_capacity(n);
-    let mut motions = Vec::with_capacity(n);
-    // blocks[k][l]: the body force of link k for π = e_l (link k's parameter l), in link-k coordinates.
-    let mut blocks: Vec<[Spatial; 10]> = Vec::with_capacity(n);
-    for k in 0..n {
-        let t = joint_transform(robot, k, q[k]);
-        let rot = Matrix3::from_fn(|r, c| t.rotation[r][c]);
-        let pos = Vector3::from(t.translation);
-        let rt = rot.transpose();
-        let (axis, point) = joint_axis_in_parent(robot, k, q[k]);
-        let u = rt * Vector3::from(axis);
-        let c = rt * (Vector3::from(point) - pos);
-        let kind = robot.joints[k].kind;
-        let m = match kind {
-            JointKind::Revolute => Motion { s_w: u, s_v: c.cross(&u) },
-            JointKind::Prismatic => Motion { s_w: zero, s_v: u },
-        };
-        let back = |x: &Spatial| -> Spatial { (rt * x.0, rt * (x.1 + x.0.cross(&pos))) };
-        let s_qd: Spatial = (m.s_w * qd[k], m.s_v * qd[k]);
-        let vb = back(&v);
-        v = (vb.0 + s_qd.0, vb.1 + s_qd.1);
-        let vrb = back(&vr);
-        vr = (vrb.0 + m.s_w * qrd[k], vrb.1 + m.s_v * qrd[k]);
-        let arb = back(&ar);
-        let bias = cross_motion(&vr, &s_qd);
-        ar = (arb.0 + m.s_w * qrdd[k] + bias.0, arb.1 + m.s_v * qrdd[k] + bias.1);
-        let vxvr = cross_motion(&v, &vr);
-        let block: [Spatial; 10] = std::array::from_fn(|l| {
-            let e = unit(l);
-            let ia = inertia_motion(&e, &ar);
-            let t1 = cross_force(&v, &inertia_motion(&e, &vr));
-            let t2 = inertia_motion(&e, &vxvr);
-            let t3 = cross_force(&vr, &inertia_motion(&e, &v));
-            (ia.0 + (t1.0 + t2.0 + t3.0) * 0.5, ia.1 + (t1.1 + t2.1 + t3.1) * 0.5)
-        });
-        blocks.push(block);
-        rotations.push(rot);
-        translations.push(pos);
-        motions.push(m);
-    }
-    // Carry each link's block down the chain, projecting on every joint on the way.
-    for k in 0..n {
-        let mut block = blocks[k];
-        // The layout puts link k's parameters at 10 k .. 10 k + 10 (ParameterLayout::new).
-        let cols: [usize; 10] = std::array::from_fn(|l| 10 * k + l);
-        for i in (0..=k).rev() {
-            let m = &motions[i];
-            for l in 0..10 {
-                let (nm, f) = &block[l];
-                out[i * p + cols[l]] = m.s_w.dot(nm) + m.s_v.dot(f);
-            }
-            if i > 0 {
-                let (rot, pos) = (&rotations[i], &translations[i]);
-                for b in block.iter_mut() {
-                    let rf = rot * b.1;
-                    *b = (rot * b.0 + pos.cross(&rf), rf);
+impl NumericModel {
+    /// The regressor at one state `[q, q̇, q̇_r, q̈_r]` (checked) for the geometry of `robot` (this model's, or with
+    /// other symbol values) and the gravity vector `g`, row-major `n × layout.len()`, written to `out`.
+    fn regressor_into(&self, robot: &Robot, g: [f64; 3], [q, qd, qrd, qrdd]: [&[f64]; 4], out: &mut [f64]) {
+        let n = robot.dof();
+        let p = self.layout.len();
+        out.iter_mut().for_each(|x| *x = 0.0);
+        let zero = Vector3::zeros();
+        let mut v: Spatial = (zero, zero);
+        let mut vr: Spatial = (zero, zero);
+        let mut ar: Spatial = (zero, -Vector3::from(g));
+        let mut rotations = Vec::with_capacity(n);
+        let mut translations = Vec::with_capacity(n);
+        let mut motions = Vec::with_capacity(n);
+        // blocks[k][l]: the body force of link k for π = e_l (link k's parameter l), in link-k coordinates.
+        let mut blocks: Vec<[Spatial; 10]> = Vec::with_capacity(n);
+        for k in 0..n {
+            let t = joint_transform(robot, k, q[k]);
+            let rot = Matrix3::from_fn(|r, c| t.rotation[r][c]);
+            let pos = Vector3::from(t.translation);
+            let rt = rot.transpose();
+            let (axis, point) = joint_axis_in_parent(robot, k, q[k]);
+            let u = rt * Vector3::from(axis);
+            let c = rt * (Vector3::from(point) - pos);
+            let kind = robot.joints[k].kind;
+            let m = match kind {
+                JointKind::Revolute => Motion { s_w: u, s_v: c.cross(&u) },
+                JointKind::Prismatic => Motion { s_w: zero, s_v: u },
+            };
+            let back = |x: &Spatial| -> Spatial { (rt * x.0, rt * (x.1 + x.0.cross(&pos))) };
+            let s_qd: Spatial = (m.s_w * qd[k], m.s_v * qd[k]);
+            let vb = back(&v);
+            v = (vb.0 + s_qd.0, vb.1 + s_qd.1);
+            let vrb = back(&vr);
+            vr = (vrb.0 + m.s_w * qrd[k], vrb.1 + m.s_v * qrd[k]);
+            let arb = back(&ar);
+            let bias = cross_motion(&vr, &s_qd);
+            ar = (arb.0 + m.s_w * qrdd[k] + bias.0, arb.1 + m.s_v * qrdd[k] + bias.1);
+            let vxvr = cross_motion(&v, &vr);
+            let block: [Spatial; 10] = std::array::from_fn(|l| {
+                let e = unit(l);
+                let ia = inertia_motion(&e, &ar);
+                let t1 = cross_force(&v, &inertia_motion(&e, &vr));
+                let t2 = inertia_motion(&e, &vxvr);
+                let t3 = cross_force(&vr, &inertia_motion(&e, &v));
+                (ia.0 + (t1.0 + t2.0 + t3.0) * 0.5, ia.1 + (t1.1 + t2.1 + t3.1) * 0.5)
+            });
+            blocks.push(block);
+            rotations.push(rot);
+            translations.push(pos);
+            motions.push(m);
+        }
+        // Carry each link's block down the chain, projecting on every joint on the way.
+        for k in 0..n {
+            let mut block = blocks[k];
+            // The layout puts link k's parameters at 10 k .. 10 k + 10 (ParameterLayout::new).
+            let cols: [usize; 10] = std::array::from_fn(|l| 10 * k + l);
+            for i in (0..=k).rev() {
+                let m = &motions[i];
+                for l in 0..10 {
+                    let (nm, f) = &block[l];
+                    out[i * p + cols[l]] = m.s_w.dot(nm) + m.s_v.dot(f);
+                }
+                if i > 0 {
+                    let (rot, pos) = (&rotations[i], &translations[i]);
+                    for b in block.iter_mut() {
+                        let rf = rot * b.1;
+                        *b = (rot * b.0 + pos.cross(&rf), rf);
+                    }
                 }
             }
         }
-    }
-    for i in 0..n {
-        let drive = [
-            (ParameterKind::Armature { joint: i }, qrdd[i]),
-            (ParameterKind::Viscous { joint: i }, qrd[i]),
-            (ParameterKind::Coulomb { joint: i }, super::model::sign(qrd[i])),
-            (ParameterKind::Offset { joint: i }, 1.0),
-        ];
-        for (kind, x) in drive {
-            if let Some(k) = layout.index_of(kind) {
-                out[i * p + k] = x;
+        for (i, columns) in self.drive_columns.iter().enumerate() {
+            let values = [qrdd[i], qrd[i], super::model::sign(qrd[i]), 1.0];
+            for (column, x) in columns.iter().zip(values) {
+                if let Some(k) = column {
+                    out[i * p + k] = x;
+                }
             }
         }
     }

@@ -47,6 +47,7 @@
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::dynamics::{NumericModel, StandardModel, SymbolicModel};
@@ -332,12 +333,9 @@ pub fn numeric_parameter_graph(
             })
             .collect()
     };
-    let mut flat = model.clone();
-    for g in &mut flat.robot.gravity {
-        g.value = 0.0;
-    }
-    let inertia = grouping.stacked_base_regressor(model, &flat.stacked_regressor(&part(0), None)?);
-    let coriolis = grouping.stacked_base_regressor(model, &flat.stacked_regressor(&part(1), None)?);
+    let flat = |states: &[[Vec<f64>; 4]]| model.stacked_regressor_with_gravity(states, None, Some([0.0; 3]));
+    let inertia = grouping.stacked_base_regressor(model, &flat(&part(0))?);
+    let coriolis = grouping.stacked_base_regressor(model, &flat(&part(1))?);
     let gravity = grouping.stacked_base_regressor(model, &model.stacked_regressor(&part(2), None)?);
     let parts = [(TermKind::Inertia, &inertia), (TermKind::Coriolis, &coriolis), (TermKind::Gravity, &gravity)];
     let parameters = grouping
@@ -361,15 +359,13 @@ pub fn numeric_parameter_graph(
                 }
                 BaseColumnSource::JointFrame { link, which } => {
                     let scale = parts.iter().map(|(_, w)| w.column(b).amax()).fold(0.0, f64::max);
+                    let acts = |w: &DMatrix<f64>, i: usize| {
+                        scale > 0.0 && (0..states.len()).any(|s| w[(s * n + i, b)].abs() > 1e-10 * scale)
+                    };
                     let edges = (0..n)
                         .filter_map(|i| {
-                            let kinds: Vec<TermKind> = parts
-                                .iter()
-                                .filter(|(_, w)| {
-                                    (0..states.len()).any(|s| w[(s * n + i, b)].abs() > 1e-10 * scale && scale > 0.0)
-                                })
-                                .map(|(k, _)| *k)
-                                .collect();
+                            let kinds: Vec<TermKind> =
+                                parts.iter().filter(|(_, w)| acts(w, i)).map(|(k, _)| *k).collect();
                             (!kinds.is_empty()).then_some(Edge { joint: i + 1, kinds, terms: None })
                         })
                         .collect();

@@ -274,7 +274,7 @@ pub enum GroupingError {
     },
     /// The model could not be evaluated at a sampled state.
     #[error("the model cannot be evaluated at a sampled state: {0}")]
-    Model(String),
+    Model(#[from] crate::dynamics::ModelError),
     /// The closed forms fail the final check.
     #[error("the grouped parameters do not reproduce the model: relative residual {residual:e} of Y_b β − Y π")]
     CheckFailed {
@@ -437,7 +437,7 @@ pub fn group_parameters(
     let samples = options.samples.unwrap_or_else(|| (5 * candidates.len()).div_ceil(n).max(8));
     let states = sample_states(robot, samples, options.seed);
     let all: Vec<usize> = (0..candidates.len()).collect();
-    let standard = stacked(model, &states, None)?;
+    let standard = model.stacked_regressor(&states, None)?;
     let w = sample_columns(&standard, &candidates, &all, &model.symbols().values)?;
     let scale = w.column_iter().map(|c| c.norm()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     let mut kept: Vec<usize> = Vec::new();
@@ -483,7 +483,7 @@ pub fn group_parameters(
     let most_involved = dependencies.iter().map(|(_, inv)| inv.len()).max().unwrap_or(0);
     let perturbed = perturbed_samples(model, &states, most_involved, &mut rng)?;
     for (c, involved) in &dependencies {
-        let coefficients = symbolic_coefficients(model, &perturbed, &candidates, *c, involved)?;
+        let coefficients = symbolic_coefficients(&perturbed, &candidates, *c, involved)?;
         for ((b, k), poly) in involved.iter().zip(coefficients) {
             let coeff = match poly {
                 Some(p) => p,
@@ -540,15 +540,6 @@ fn sample_states(robot: &Robot, count: usize, seed: u64) -> Vec<[Vec<f64>; 4]> {
     (0..count).map(|_| random_state(robot, &mut rng)).collect()
 }
 
-/// The standard regressor stacked over `states` for the symbol values `symbols` (`None`: the description's).
-fn stacked(
-    model: &impl StandardModel,
-    states: &[[Vec<f64>; 4]],
-    symbols: Option<&[f64]>,
-) -> Result<DMatrix<f64>, GroupingError> {
-    model.stacked_regressor(states, symbols).map_err(|e| GroupingError::Model(e.to_string()))
-}
-
 /// The candidate columns `which` from the stacked standard regressor `standard`, with the symbol values `symbols`
 /// in their combination coefficients.
 fn sample_columns(
@@ -557,18 +548,28 @@ fn sample_columns(
     which: &[usize],
     symbols: &[f64],
 ) -> Result<DMatrix<f64>, GroupingError> {
+    let w = combine_columns(standard, which.iter().map(|&c| candidates[c].column.as_slice()), symbols);
+    match w.column_iter().position(|col| col.iter().any(|x| !x.is_finite())) {
+        Some(c) => Err(GroupingError::NotFinite { column: candidates[which[c]].name() }),
+        None => Ok(w),
+    }
+}
+
+/// Columns `Σ c · standard[:, k]` over the pairs `(k, c)` of each combination, `c` evaluated at the symbol values
+/// `symbols`.
+fn combine_columns<'a>(
+    standard: &DMatrix<f64>,
+    combinations: impl ExactSizeIterator<Item = &'a [(usize, Poly)]>,
+    symbols: &[f64],
+) -> DMatrix<f64> {
     let env = Env::new().with(VarKind::Symbol, symbols);
-    let mut w = DMatrix::<f64>::zeros(standard.nrows(), which.len());
-    for (c, &cand) in which.iter().enumerate() {
-        for (k, coeff) in &candidates[cand].column {
-            let x = coeff.eval(&env);
-            w.column_mut(c).axpy(x, &standard.column(*k), 1.0);
-        }
-        if w.column(c).iter().any(|x| !x.is_finite()) {
-            return Err(GroupingError::NotFinite { column: candidates[cand].name() });
+    let mut w = DMatrix::<f64>::zeros(standard.nrows(), combinations.len());
+    for (b, combination) in combinations.enumerate() {
+        for (k, coeff) in combination {
+            w.column_mut(b).axpy(coeff.eval(&env), &standard.column(*k), 1.0);
         }
     }
-    Ok(w)
+    w
 }
 
 /// Least-squares coefficients of `col` on the columns `kept` of `w` (Householder QR).
@@ -593,10 +594,12 @@ fn monomials_up_to_2(count: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The standard regressor at perturbed geometries, shared by every dependency's fit: the nominal symbol values
-/// first, then `fits + checks` random ones (each symbol scaled by 0.6–1.4, or drawn from 0.1–1 when zero), each
-/// with the regressor stacked over enough of `states` to determine `involved` coefficients.
+/// The standard regressor at perturbed geometries, shared by every dependency's fit: `fits + checks` random symbol
+/// values (each symbol scaled by 0.6–1.4, or drawn from 0.1–1 when zero), each with the regressor stacked over
+/// enough of `states` to determine `involved` coefficients. The nominal geometry's coefficients are those already
+/// found, so it needs no regressor of its own.
 struct Perturbed {
+    nominal: Vec<f64>,
     samples: Vec<(Vec<f64>, DMatrix<f64>)>,
     monomials: Vec<Vec<usize>>,
     checks: usize,
@@ -616,23 +619,21 @@ fn perturbed_samples(
         let n = model.dof().max(1);
         let count = (4 * (involved + 1)).div_ceil(n).max(4).min(states.len());
         let subset = &states[..count];
-        samples.push((nominal.clone(), stacked(model, subset, Some(nominal))?));
         for _ in 0..monomials.len() + checks {
             let values: Vec<f64> = nominal
                 .iter()
                 .map(|v| if *v == 0.0 { rng.random_range(0.1..1.0) } else { v * rng.random_range(0.6..1.4) })
                 .collect();
-            let w = stacked(model, subset, Some(&values))?;
+            let w = model.stacked_regressor(subset, Some(&values))?;
             samples.push((values, w));
         }
     }
-    Ok(Perturbed { samples, monomials, checks })
+    Ok(Perturbed { nominal: nominal.clone(), samples, monomials, checks })
 }
 
 /// The coefficients of dependency `c = Σ κ_b b` as polynomials in the length symbols, or `None` where no
 /// polynomial of degree ≤ 2 reproduces them (then the nominal number is used).
 fn symbolic_coefficients(
-    model: &impl StandardModel,
     perturbed: &Perturbed,
     candidates: &[Candidate],
     c: usize,
@@ -641,19 +642,15 @@ fn symbolic_coefficients(
     if perturbed.samples.is_empty() {
         return Ok(involved.iter().map(|(_, k)| snap(*k).map(Poly::constant)).collect());
     }
-    let _ = model;
     let monomials = &perturbed.monomials;
     let fits = monomials.len();
     let checks = perturbed.checks;
     let mut which: Vec<usize> = involved.iter().map(|(b, _)| *b).collect();
     which.push(c);
     let kept: Vec<usize> = (0..involved.len()).collect();
-    let mut samples: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(perturbed.samples.len());
-    for (i, (values, standard)) in perturbed.samples.iter().enumerate() {
-        if i == 0 {
-            samples.push((values.clone(), involved.iter().map(|(_, k)| *k).collect()));
-            continue;
-        }
+    let mut samples: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(perturbed.samples.len() + 1);
+    samples.push((perturbed.nominal.clone(), involved.iter().map(|(_, k)| *k).collect()));
+    for (values, standard) in &perturbed.samples {
         let w = sample_columns(standard, candidates, &which, values)?;
         let kappa = least_squares(&w, &kept, &w.column(involved.len()).into_owned());
         samples.push((values.clone(), kappa.iter().copied().collect()));
@@ -716,7 +713,7 @@ fn check(model: &impl StandardModel, robot: &Robot, g: &Grouping, seed: u64) -> 
     let mut rng = seeded(seed);
     let n = model.dof();
     let states: Vec<[Vec<f64>; 4]> = (0..20).map(|_| random_state(robot, &mut rng)).collect();
-    let standard = stacked(model, &states, None)?;
+    let standard = model.stacked_regressor(&states, None)?;
     let pi = DVector::from_column_slice(model.parameters());
     let full = &standard * &pi;
     let base = g.stacked_base_regressor(model, &standard);
@@ -738,14 +735,7 @@ fn check(model: &impl StandardModel, robot: &Robot, g: &Grouping, seed: u64) -> 
 impl Grouping {
     /// The base regressor stacked like `standard` (the standard regressor over some states, description geometry).
     pub fn stacked_base_regressor(&self, model: &impl StandardModel, standard: &DMatrix<f64>) -> DMatrix<f64> {
-        let env = Env::new().with(VarKind::Symbol, &model.symbols().values);
-        let mut w = DMatrix::<f64>::zeros(standard.nrows(), self.columns.len());
-        for (b, column) in self.columns.iter().enumerate() {
-            for (k, coeff) in column {
-                w.column_mut(b).axpy(coeff.eval(&env), &standard.column(*k), 1.0);
-            }
-        }
-        w
+        combine_columns(standard, self.columns.iter().map(Vec::as_slice), &model.symbols().values)
     }
 
     /// Evaluates the base regressor `Y_b(q, q̇, q̇_r, q̈_r)` (n rows × B columns) with the model's symbol values.

@@ -181,11 +181,8 @@ pub(crate) fn quarter_turns(exact: f64) -> String {
 /// Description angles such as α = π/2 then give exact zeros, so that the symbolic model has no spurious
 /// 6e-17 terms.
 pub fn exact_sin_cos(angle: f64) -> (f64, f64) {
-    let quarter = angle / std::f64::consts::FRAC_PI_2;
-    let k = quarter.round();
-    let exact = k * std::f64::consts::FRAC_PI_2;
-    if (angle - exact).abs() <= ROUNDING * exact.abs().max(1.0) {
-        match (k as i64).rem_euclid(4) {
+    if let Some(exact) = snap_angle(angle) {
+        match ((exact / std::f64::consts::FRAC_PI_2).round() as i64).rem_euclid(4) {
             0 => (0.0, 1.0),
             1 => (1.0, 0.0),
             2 => (0.0, -1.0),
