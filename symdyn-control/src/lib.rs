@@ -51,19 +51,7 @@ pub use slotine_li::{
     balanced_gamma_inverse, lyapunov, nonnegative_physical_bounds,
 };
 pub use strategy::{PhaseMask, Strategy, StrategyError};
-pub use symdyn_model::RobotModel;
-
-/// The motion phase of a path section; adaptation can be switched per phase (the paper's tuning strategy).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    /// The joints speed up or slow down.
-    Acceleration,
-    /// Constant velocity.
-    ConstantVelocity,
-    /// Standing still.
-    Standstill,
-}
+pub use symdyn_model::{Phase, RobotModel, TermKind};
 
 /// The desired motion at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use symdyn::dynamics::SymbolicModel;
+use symdyn::params::BaseColumns;
 use symdyn::params::base_params::{BaseError, BaseOptions, NumericBase, numeric_base_parameters};
 use symdyn::robot::{ParameterKind, Robot};
 

@@ -7,7 +7,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use symdyn::dynamics::SymbolicModel;
 use symdyn::expr::{Env, Poly, Var, VarKind, poly_to_string};
-use symdyn::params::base_parameters;
+use symdyn::params::{BaseColumns, base_parameters};
 use symdyn::robot::Robot;
 
 fn load(name: &str) -> Robot {

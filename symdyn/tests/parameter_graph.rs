@@ -5,7 +5,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use symdyn::dynamics::SymbolicModel;
 use symdyn::params::graph::{
-    BaseColumn, IdentificationOrder, ParameterGraph, Phase, TermKind, parameter_graph, standard_parameter_graph,
+    BaseColumn, IdentificationOrder, ParameterGraph, Phase, TermKind, kind_colour, parameter_graph,
+    standard_parameter_graph,
 };
 use symdyn::robot::{JointKind, ParameterKind, Robot};
 
@@ -50,7 +51,8 @@ fn scara_gravity_acts_only_on_the_prismatic_joint() {
     assert_eq!(fv2.edges[0].joint, 2);
     assert_eq!(fv2.edges[0].kinds, [TermKind::Viscous]);
     assert_eq!(fv2.edges[0].terms, Some(1));
-    assert_eq!(fv2.phases, [Phase::ConstantVelocity]);
+    // Friction acts whenever the joint moves, accelerating or not.
+    assert_eq!(fv2.phases, [Phase::ConstantVelocity, Phase::Acceleration]);
 
     // Only ZZ1 of link 1's inertia acts (rotation about a vertical axis): XX1 acts nowhere and is reported so.
     assert!(node(&graph, "XX1").edges.is_empty());
@@ -66,11 +68,11 @@ fn puma560_link_6_parameters_act_on_joint_6() {
     assert_eq!(zz6.last_joint(), Some(6));
     // The PUMA's shoulder and elbow axes are horizontal: the mass of link 2 carries gravity to joint 2.
     assert!(node(&graph, "M2").acts_through(2, TermKind::Gravity), "M2 edges: {:?}", node(&graph, "M2").edges);
-    // Its asymmetric Coulomb friction carries an offset, acting at standstill only.
+    // Its asymmetric Coulomb friction carries an offset: a constant, acting in every phase (first at standstill).
     let fo3 = node(&graph, "FO3");
     assert_eq!(fo3.edges.len(), 1);
     assert_eq!((fo3.edges[0].joint, fo3.edges[0].kinds.as_slice()), (3, [TermKind::Offset].as_slice()));
-    assert_eq!(fo3.phases, [Phase::Standstill]);
+    assert_eq!(fo3.phases, Phase::ALL);
 
     let order = graph.identification_order();
     assert_eq!(order.stages[0].joint, 6);
@@ -311,7 +313,7 @@ fn check_dot(graph: &ParameterGraph, dot: &str) {
             let (colour, rest) = read_quoted(rest).unwrap_or_else(|| panic!("bad colour in {line}"));
             assert!(rest.starts_with(", fontcolor=") && rest.ends_with("];"), "{line}");
             let kind = TermKind::ALL.into_iter().find(|k| k.name() == label).unwrap_or_else(|| panic!("{line}"));
-            assert_eq!(colour, kind.colour(), "{line}");
+            assert_eq!(colour, kind_colour(kind), "{line}");
             edges.push((id, to, kind));
         } else {
             assert!(rest.starts_with(" [label=") && rest.ends_with("];"), "bad node line {line}");

@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::PhaseMask;
-use crate::RobotModel;
+use crate::{RobotModel, TermKind};
 
 /// How one base parameter enters the joint torques.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,9 +20,9 @@ pub struct ParameterInfluence {
     pub velocity_joints: Vec<usize>,
     /// Joints it acts on at rest (gravity, constant offsets).
     pub gravity_joints: Vec<usize>,
-    /// The motion phases that excite it along a reference: acceleration for inertia terms; both moving phases
-    /// (acceleration and constant velocity) for velocity terms, since the velocity is not zero while accelerating;
-    /// every phase, standstill included, for gravity terms. (The kind of term is told by the joint lists above.)
+    /// The motion phases in which it acts along a reference: the union of [`TermKind::phases`] over the kinds of
+    /// term it acts through (acceleration for inertia terms, both moving phases for velocity terms, every phase for
+    /// gravity terms) — the rule the engine's parameter graph uses too.
     pub phases: PhaseMask,
     /// Root-mean-square of the parameter's regressor column per joint over the sampled states (all terms together).
     pub rms: Vec<f64>,
@@ -114,17 +114,17 @@ pub fn influences_from_model<M: RobotModel<N, B>, const N: usize, const B: usize
                 inertia_joints.iter().chain(&velocity_joints).chain(&gravity_joints).copied().collect();
             joints.sort_unstable();
             joints.dedup();
-            let mut phases = PhaseMask::NONE;
-            if !inertia_joints.is_empty() {
-                phases = phases.union(PhaseMask::ACCELERATION);
-            }
-            if !velocity_joints.is_empty() {
-                // The velocity is not zero while accelerating either: velocity terms act in both moving phases.
-                phases = phases.union(PhaseMask::ACCELERATION).union(PhaseMask::CONSTANT_VELOCITY);
-            }
-            if !gravity_joints.is_empty() {
-                phases = PhaseMask::ALL;
-            }
+            // The velocity part holds the Coriolis, viscous and Coulomb terms, the gravity part gravity and offsets:
+            // each part's kinds act in the same phases.
+            let phases = [
+                (&inertia_joints, TermKind::Inertia),
+                (&velocity_joints, TermKind::Coriolis),
+                (&gravity_joints, TermKind::Gravity),
+            ]
+            .into_iter()
+            .filter(|(joints, _)| !joints.is_empty())
+            .flat_map(|(_, kind)| kind.phases().iter().copied())
+            .fold(PhaseMask::NONE, |mask, phase| mask.union(PhaseMask::of(phase)));
             ParameterInfluence {
                 name: names[i].to_string(),
                 link: joints.last().copied(),

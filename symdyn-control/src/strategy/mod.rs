@@ -329,23 +329,16 @@ impl PhaseMask {
     pub fn phases(self) -> impl Iterator<Item = Phase> {
         [Phase::Acceleration, Phase::ConstantVelocity, Phase::Standstill].into_iter().filter(move |p| self.contains(*p))
     }
-    /// The name of a phase as written in strategy files.
-    pub const fn phase_name(phase: Phase) -> &'static str {
-        match phase {
-            Phase::Acceleration => "acceleration",
-            Phase::ConstantVelocity => "constant_velocity",
-            Phase::Standstill => "standstill",
-        }
+    /// The name of a phase as written in strategy files ([`Phase::key`]).
+    pub fn phase_name(phase: Phase) -> &'static str {
+        phase.key()
     }
     /// Parses a phase name of strategy files (`acceleration`, `constant_velocity`, `standstill`, `all`).
     pub fn parse(name: &str) -> Option<PhaseMask> {
-        match name {
-            "acceleration" => Some(PhaseMask::ACCELERATION),
-            "constant_velocity" => Some(PhaseMask::CONSTANT_VELOCITY),
-            "standstill" => Some(PhaseMask::STANDSTILL),
-            "all" => Some(PhaseMask::ALL),
-            _ => None,
+        if name == "all" {
+            return Some(PhaseMask::ALL);
         }
+        Phase::ALL.into_iter().find(|p| p.key() == name).map(PhaseMask::of)
     }
 }
 

@@ -9,7 +9,8 @@
 
 use super::graph::{Graph, Id, Input};
 use crate::expr::{Poly, Var, VarKind};
-use crate::params::grouping::{BaseColumnSource, Grouping, JointFrame};
+use crate::kinematics::joint_frames::JointFrame;
+use crate::params::grouping::{BaseColumnSource, Grouping};
 use crate::robot::{JointKind, ParameterKind, ParameterLayout};
 
 /// A 3-vector of nodes.

@@ -30,7 +30,8 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::dynamics::{ModelError, NumericModel};
-use crate::params::grouping::{GroupingError, GroupingOptions, JointFrame, group_parameters, joint_frame_chain};
+use crate::kinematics::joint_frames::{JointFrame, joint_frame_chain};
+use crate::params::grouping::{GroupingError, GroupingOptions, group_parameters};
 use crate::robot::Robot;
 use builders::{JointSignals, LinkParameters};
 use emit::{Arg, Function, MathLib, Output};

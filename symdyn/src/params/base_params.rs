@@ -80,6 +80,7 @@
 
 use nalgebra::DMatrix;
 
+use super::base_regressor::BaseColumns;
 use crate::dynamics::{ModelError, StandardModel};
 use crate::robot::sampling::{random_state, seeded};
 use crate::robot::{ParameterKind, ParameterLayout, Robot};
@@ -454,28 +455,6 @@ impl NumericBase {
         (0..self.k.ncols()).filter_map(|j| Some((j, self.k[(b, j)])).filter(|(_, c)| *c != 0.0)).collect()
     }
 
-    /// A base regressor row from a full regressor row: `Y_b[i, b] = Y[i, independent[b]]` (missing entries zero).
-    pub fn base_regressor_row(&self, full_row: &[f64]) -> Vec<f64> {
-        self.independent.iter().map(|&k| full_row.get(k).copied().unwrap_or(0.0)).collect()
-    }
-
-    /// The base regressor `Y_b(q, q̇, q̇_r, q̈_r)`, `n` rows of `B` columns, with `Y_b β = Y π`.
-    pub fn base_regressor(
-        &self,
-        model: &impl StandardModel,
-        q: &[f64],
-        qd: &[f64],
-        qrd: &[f64],
-        qrdd: &[f64],
-    ) -> Result<Vec<Vec<f64>>, BaseError> {
-        if model.layout().len() != self.standard_count() {
-            return Err(BaseError::LayoutMismatch { base: self.standard_count(), model: model.layout().len() });
-        }
-        let state = [q.to_vec(), qd.to_vec(), qrd.to_vec(), qrdd.to_vec()];
-        let full = model.stacked_regressor(std::slice::from_ref(&state), None)?;
-        Ok(full.row_iter().map(|row| self.base_regressor_row(&row.iter().copied().collect::<Vec<_>>())).collect())
-    }
-
     /// Names of the base parameters: the name of the kept standard parameter, with Khalil's `R` ("regrouped")
     /// inserted before the joint number when it absorbs other parameters (`ZZ1` → `ZZR1`).
     pub fn base_names(&self, layout: &ParameterLayout) -> Vec<String> {
@@ -526,6 +505,18 @@ fn format_coefficient(x: f64) -> String {
     match s.parse::<f64>() {
         Ok(v) if (1e-3..1e6).contains(&v) => format!("{v}"),
         _ => s,
+    }
+}
+
+impl BaseColumns for NumericBase {
+    fn standard_count(&self) -> usize {
+        self.k.ncols()
+    }
+
+    /// Base column `b` is the column of the kept standard parameter `independent[b]` (the dependent columns are
+    /// combinations of the kept ones, so `Y π = Y[:, independent] β`).
+    fn base_columns(&self, _symbols: &[f64]) -> Vec<Vec<(usize, f64)>> {
+        self.independent.iter().map(|&k| vec![(k, 1.0)]).collect()
     }
 }
 

@@ -6,17 +6,18 @@
 //! every term of the column of a parameter in row `i` is classified by the variables of its monomial
 //! ([`classify_term`], first match wins):
 //!
-//! | monomial contains                                 | [`TermKind`]                     | excited in ([`Phase`])  |
+//! | monomial contains                                 | [`TermKind`]                     | acts in ([`Phase`])     |
 //! |---------------------------------------------------|----------------------------------|-------------------------|
 //! | `q̈_r` (or `q̈`)                                    | [`Inertia`](TermKind::Inertia)   | acceleration            |
-//! | `sign(q̇_r)`                                       | [`Coulomb`](TermKind::Coulomb)   | constant velocity       |
-//! | `q̇_r` and `q̇`                                     | [`Coriolis`](TermKind::Coriolis) | constant velocity       |
-//! | `q̇_r`, no `q̇`                                     | [`Viscous`](TermKind::Viscous)   | constant velocity       |
-//! | only `S`, `C`, sliding `q`, symbols; offset param | [`Offset`](TermKind::Offset)     | standstill              |
-//! | the same, any other parameter                     | [`Gravity`](TermKind::Gravity)   | standstill, const. vel. |
+//! | `sign(q̇_r)`                                       | [`Coulomb`](TermKind::Coulomb)   | constant velocity, acc. |
+//! | `q̇_r` and `q̇`                                     | [`Coriolis`](TermKind::Coriolis) | constant velocity, acc. |
+//! | `q̇_r`, no `q̇`                                     | [`Viscous`](TermKind::Viscous)   | constant velocity, acc. |
+//! | only `S`, `C`, sliding `q`, symbols; offset param | [`Offset`](TermKind::Offset)     | every phase             |
+//! | the same, any other parameter                     | [`Gravity`](TermKind::Gravity)   | every phase             |
 //!
-//! Gravity counts as excited at constant velocity too, because the posture sweeps along the path there; the offset is
-//! credited to standstill only (at a constant velocity it is a constant like the Coulomb term of that direction).
+//! The kinds and phases, and which phases a kind acts in ([`TermKind::phases`]), are defined once in `symdyn-model`
+//! and shared with the adaptive controller's numeric graph (`symdyn_control::strategy::influences_from_model`): a
+//! term acts in a phase when it is not zero along a path in that phase.
 //!
 //! Base parameters enter as plain data ([`BaseColumn`]): a name and the standard-parameter column `k` whose regressor
 //! column is the base regressor column (`Y_b[:, b] = Y[:, k]`). [`standard_columns`] makes every standard parameter
@@ -56,6 +57,7 @@ use crate::robot::ParameterKind;
 use crate::robot::Robot;
 use crate::robot::sampling::{random_state, seeded};
 
+use super::base_regressor::BaseColumns;
 use super::grouping::{BaseColumnSource, Grouping};
 
 /// One base parameter as the graph needs it: a name and the standard-parameter column that represents it.
@@ -72,91 +74,17 @@ pub fn standard_columns(model: &SymbolicModel) -> Vec<BaseColumn> {
     model.layout.parameters.iter().enumerate().map(|(k, p)| BaseColumn { name: p.name.clone(), column: k }).collect()
 }
 
-/// The term of the joint torque through which a parameter acts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TermKind {
-    /// `H q̈_r` and `Ia q̈_r`: a monomial with a reference acceleration.
-    Inertia,
-    /// `C(q, q̇) q̇_r`: centripetal and Coriolis terms, a monomial with `q̇` and `q̇_r`.
-    Coriolis,
-    /// `D(q)`: a monomial in `S`, `C`, sliding `q` and symbols only, of a parameter that is not an offset.
-    Gravity,
-    /// `Fv q̇_r`: a monomial with `q̇_r` and no `q̇`.
-    Viscous,
-    /// `Fc sign(q̇_r)`: a monomial with a sign.
-    Coulomb,
-    /// `Fo`: a state-free term of an offset parameter.
-    Offset,
-}
+pub use symdyn_model::{Phase, TermKind};
 
-impl TermKind {
-    /// All kinds, in their order.
-    pub const ALL: [TermKind; 6] = [
-        TermKind::Inertia,
-        TermKind::Coriolis,
-        TermKind::Gravity,
-        TermKind::Viscous,
-        TermKind::Coulomb,
-        TermKind::Offset,
-    ];
-
-    /// The lowercase name (the serde name).
-    pub fn name(self) -> &'static str {
-        match self {
-            TermKind::Inertia => "inertia",
-            TermKind::Coriolis => "coriolis",
-            TermKind::Gravity => "gravity",
-            TermKind::Viscous => "viscous",
-            TermKind::Coulomb => "coulomb",
-            TermKind::Offset => "offset",
-        }
-    }
-
-    /// The motion phases that excite a term of this kind (see the module docs).
-    pub fn phases(self) -> &'static [Phase] {
-        match self {
-            TermKind::Inertia => &[Phase::Acceleration],
-            TermKind::Coriolis | TermKind::Viscous | TermKind::Coulomb => &[Phase::ConstantVelocity],
-            TermKind::Gravity => &[Phase::Standstill, Phase::ConstantVelocity],
-            TermKind::Offset => &[Phase::Standstill],
-        }
-    }
-
-    /// The colour of this kind's edges in [`ParameterGraph::to_dot`] (`#rrggbb`).
-    pub fn colour(self) -> &'static str {
-        match self {
-            TermKind::Inertia => "#1f77b4",
-            TermKind::Coriolis => "#ff7f0e",
-            TermKind::Gravity => "#2ca02c",
-            TermKind::Viscous => "#9467bd",
-            TermKind::Coulomb => "#8c564b",
-            TermKind::Offset => "#7f7f7f",
-        }
-    }
-}
-
-/// A section of a path, as the tuning strategy switches parameters on and off; the declaration order is the order
-/// in which a stage identifies its parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    /// `q̇ = q̈ = 0`: gravity and offset.
-    Standstill,
-    /// `q̈ = 0`, `q̇ ≠ 0`: Coriolis/centripetal, viscous and Coulomb friction (and gravity along the path).
-    ConstantVelocity,
-    /// `q̈ ≠ 0`: inertia.
-    Acceleration,
-}
-
-impl Phase {
-    /// The readable name (`constant velocity`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Phase::Standstill => "standstill",
-            Phase::ConstantVelocity => "constant velocity",
-            Phase::Acceleration => "acceleration",
-        }
+/// The colour of a kind's edges in [`ParameterGraph::to_dot`] (`#rrggbb`).
+pub fn kind_colour(kind: TermKind) -> &'static str {
+    match kind {
+        TermKind::Inertia => "#1f77b4",
+        TermKind::Coriolis => "#ff7f0e",
+        TermKind::Gravity => "#2ca02c",
+        TermKind::Viscous => "#9467bd",
+        TermKind::Coulomb => "#8c564b",
+        TermKind::Offset => "#7f7f7f",
     }
 }
 
@@ -565,7 +493,7 @@ impl ParameterGraph {
                         pid(&p.name),
                         jid(e.joint),
                         dot_quote(k.name()),
-                        c = dot_quote(k.colour())
+                        c = dot_quote(kind_colour(k))
                     );
                 }
             }

@@ -28,177 +28,12 @@ use nalgebra::{DMatrix, DVector};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+use super::base_regressor::{BaseColumns, combine_columns, evaluate_columns};
 use crate::dynamics::{StandardModel, SymbolicModel};
 use crate::expr::{Env, LinExpr, Poly, Var, VarKind};
+use crate::kinematics::joint_frames::{Change, SymbolLookup, change_parameters, joint_frames};
 use crate::robot::sampling::{random_state, seeded};
-use crate::robot::{DhConvention, Geom, INERTIAL_NAMES, JointGeometry, JointKind, ParameterKind, Robot, exact_sin_cos};
-
-/// A rigid change of frame `x_new = r · x_old + t` with an exact numeric rotation and a symbolic translation.
-#[derive(Debug, Clone)]
-struct Change {
-    r: [[f64; 3]; 3],
-    t: [Poly; 3],
-}
-
-const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-
-fn matmul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
-}
-
-fn transpose(a: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[j][i]))
-}
-
-fn rotate(r: &[[f64; 3]; 3], v: &[Poly; 3]) -> [Poly; 3] {
-    std::array::from_fn(|i| v[0].scale(r[i][0]).add(&v[1].scale(r[i][1])).add(&v[2].scale(r[i][2])))
-}
-
-impl Change {
-    fn identity() -> Change {
-        Change { r: I3, t: [Poly::zero(), Poly::zero(), Poly::zero()] }
-    }
-    fn rotation(r: [[f64; 3]; 3]) -> Change {
-        Change { r, t: [Poly::zero(), Poly::zero(), Poly::zero()] }
-    }
-    fn translation(t: [Poly; 3]) -> Change {
-        Change { r: I3, t }
-    }
-    /// `self ∘ other`: apply `other` first.
-    fn then_after(&self, other: &Change) -> Change {
-        let t = rotate(&self.r, &other.t);
-        Change { r: matmul(&self.r, &other.r), t: std::array::from_fn(|i| t[i].add(&self.t[i])) }
-    }
-    fn inverse(&self) -> Change {
-        let rt = transpose(&self.r);
-        let t = rotate(&rt, &self.t);
-        Change { r: rt, t: std::array::from_fn(|i| t[i].scale(-1.0)) }
-    }
-}
-
-fn rot_x(angle: f64) -> [[f64; 3]; 3] {
-    let (s, c) = exact_sin_cos(angle);
-    [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]
-}
-
-fn rot_z(angle: f64) -> [[f64; 3]; 3] {
-    let (s, c) = exact_sin_cos(angle);
-    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-}
-
-/// The 10 standard parameters of a body expressed in a new frame, `x_new = r x + t`:
-/// `m' = m`, `mc' = r mc + m t`, `I' = r I rᵀ + m(|t|² 1 − t tᵀ) + 2 (t·c') 1 − t c'ᵀ − c' tᵀ` with `c' = r mc`.
-fn change_parameters(x: &Change, p: &[Poly; 10]) -> [Poly; 10] {
-    let inertia = [[&p[0], &p[1], &p[2]], [&p[1], &p[3], &p[4]], [&p[2], &p[4], &p[5]]];
-    let r = &x.r;
-    // r I rᵀ
-    let rir = |a: usize, b: usize| {
-        let mut s = Poly::zero();
-        for k in 0..3 {
-            for l in 0..3 {
-                let c = r[a][k] * r[b][l];
-                if c != 0.0 {
-                    s = s.add_scaled(inertia[k][l], c);
-                }
-            }
-        }
-        s
-    };
-    let mc = [p[6].clone(), p[7].clone(), p[8].clone()];
-    let c = rotate(r, &mc);
-    let m = &p[9];
-    let t = &x.t;
-    let tt = t[0].mul(&t[0]).add(&t[1].mul(&t[1])).add(&t[2].mul(&t[2]));
-    let tc = t[0].mul(&c[0]).add(&t[1].mul(&c[1])).add(&t[2].mul(&c[2]));
-    let entry = |a: usize, b: usize| {
-        let mut e = rir(a, b);
-        if a == b {
-            e = e.add(&m.mul(&tt)).add(&tc.scale(2.0));
-        }
-        e.sub(&m.mul(&t[a].mul(&t[b]))).sub(&t[a].mul(&c[b])).sub(&c[a].mul(&t[b]))
-    };
-    [
-        entry(0, 0),
-        entry(0, 1),
-        entry(0, 2),
-        entry(1, 1),
-        entry(1, 2),
-        entry(2, 2),
-        c[0].add(&m.mul(&t[0])),
-        c[1].add(&m.mul(&t[1])),
-        c[2].add(&m.mul(&t[2])),
-        m.clone(),
-    ]
-}
-
-/// An orthonormal frame whose third axis is `w` (columns u, v, w), exact for coordinate axes.
-fn frame_with_z(w: [f64; 3]) -> [[f64; 3]; 3] {
-    let n = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-    let w = [w[0] / n, w[1] / n, w[2] / n];
-    if (w[2] - 1.0).abs() < 1e-15 {
-        return I3;
-    }
-    // The coordinate axis least aligned with w gives a well-conditioned u = normalize(e × w).
-    let k = (0..3).min_by(|&a, &b| w[a].abs().total_cmp(&w[b].abs())).unwrap_or(0);
-    let mut e = [0.0; 3];
-    e[k] = 1.0;
-    let u = [e[1] * w[2] - e[2] * w[1], e[2] * w[0] - e[0] * w[2], e[0] * w[1] - e[1] * w[0]];
-    let un = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-    let u = [u[0] / un, u[1] / un, u[2] / un];
-    let v = [w[1] * u[2] - w[2] * u[1], w[2] * u[0] - w[0] * u[2], w[0] * u[1] - w[1] * u[0]];
-    [[u[0], v[0], w[0]], [u[1], v[1], w[1]], [u[2], v[2], w[2]]]
-}
-
-/// The symbols of a model, looked up by name.
-struct SymbolLookup<'a>(&'a [String]);
-
-impl SymbolLookup<'_> {
-    fn poly(&self, g: &Geom) -> Poly {
-        match &g.symbol {
-            Some(name) => match self.0.iter().position(|n| n == name) {
-                Some(k) => Poly::var(Var::symbol(k)),
-                None => Poly::constant(g.value),
-            },
-            None => Poly::constant(g.value),
-        }
-    }
-}
-
-/// `T(J_j ← F_j)`: link frame to joint frame, and `T(F_{j−1} ← J_j)` at `q_j = 0`.
-fn joint_frames(robot: &Robot, j: usize, sym: &SymbolLookup) -> (Change, Change) {
-    let joint = &robot.joints[j];
-    let zero = Poly::zero;
-    match &joint.geometry {
-        JointGeometry::Dh { convention: DhConvention::Standard, a, alpha, d, theta } => {
-            let a = sym.poly(a);
-            match joint.kind {
-                JointKind::Revolute => (
-                    Change { r: rot_x(alpha.value), t: [a, zero(), sym.poly(d)] },
-                    Change::rotation(rot_z(theta.value)),
-                ),
-                JointKind::Prismatic => (
-                    Change { r: rot_x(alpha.value), t: [a, zero(), zero()] },
-                    Change { r: rot_z(theta.value), t: [zero(), zero(), sym.poly(d)] },
-                ),
-            }
-        }
-        JointGeometry::Dh { convention: DhConvention::Modified, a, alpha, d, theta } => {
-            // F_{j−1} ← F_j(0) = Rx(α) Tx(a) Rz(θ) Tz(d)
-            let tx = Change::translation([sym.poly(a), zero(), zero()]);
-            let tz = Change::translation([zero(), zero(), sym.poly(d)]);
-            let parent = Change::rotation(rot_x(alpha.value))
-                .then_after(&tx)
-                .then_after(&Change::rotation(rot_z(theta.value)))
-                .then_after(&tz);
-            (Change::identity(), parent)
-        }
-        JointGeometry::Frame { origin, axis } => {
-            let a = frame_with_z(*axis);
-            let o = Change { r: origin.rotation, t: std::array::from_fn(|i| Poly::constant(origin.translation[i])) };
-            (Change::rotation(transpose(&a)), o.then_after(&Change::rotation(a)))
-        }
-    }
-}
+use crate::robot::{INERTIAL_NAMES, JointKind, ParameterKind, Robot};
 
 /// Where the regressor column of a base parameter comes from.
 #[derive(Debug, Clone, PartialEq)]
@@ -258,6 +93,8 @@ pub struct Grouping {
     pub eliminated: Vec<usize>,
     /// Relative residual of the final check `Y_b β = Y π` on fresh states.
     pub check_residual: f64,
+    /// The number of standard parameters of the model (the columns of `Y`).
+    pub standard_count: usize,
 }
 
 /// Errors of the grouping.
@@ -529,7 +366,14 @@ pub fn group_parameters(
     }
     let eliminated = (0..model.layout().len()).filter(|&k| !used[k]).collect();
 
-    let mut grouping = Grouping { parameters, not_acting, columns, eliminated, check_residual: 0.0 };
+    let mut grouping = Grouping {
+        parameters,
+        not_acting,
+        columns,
+        eliminated,
+        check_residual: 0.0,
+        standard_count: model.layout().len(),
+    };
     grouping.check_residual = check(model, robot, &grouping, options.seed ^ 0xC4EC)?;
     Ok(grouping)
 }
@@ -548,28 +392,12 @@ fn sample_columns(
     which: &[usize],
     symbols: &[f64],
 ) -> Result<DMatrix<f64>, GroupingError> {
-    let w = combine_columns(standard, which.iter().map(|&c| candidates[c].column.as_slice()), symbols);
+    let w =
+        combine_columns(standard, &evaluate_columns(which.iter().map(|&c| candidates[c].column.as_slice()), symbols));
     match w.column_iter().position(|col| col.iter().any(|x| !x.is_finite())) {
         Some(c) => Err(GroupingError::NotFinite { column: candidates[which[c]].name() }),
         None => Ok(w),
     }
-}
-
-/// Columns `Σ c · standard[:, k]` over the pairs `(k, c)` of each combination, `c` evaluated at the symbol values
-/// `symbols`.
-fn combine_columns<'a>(
-    standard: &DMatrix<f64>,
-    combinations: impl ExactSizeIterator<Item = &'a [(usize, Poly)]>,
-    symbols: &[f64],
-) -> DMatrix<f64> {
-    let env = Env::new().with(VarKind::Symbol, symbols);
-    let mut w = DMatrix::<f64>::zeros(standard.nrows(), combinations.len());
-    for (b, combination) in combinations.enumerate() {
-        for (k, coeff) in combination {
-            w.column_mut(b).axpy(coeff.eval(&env), &standard.column(*k), 1.0);
-        }
-    }
-    w
 }
 
 /// Least-squares coefficients of `col` on the columns `kept` of `w` (Householder QR).
@@ -733,26 +561,6 @@ fn check(model: &impl StandardModel, robot: &Robot, g: &Grouping, seed: u64) -> 
 }
 
 impl Grouping {
-    /// The base regressor stacked like `standard` (the standard regressor over some states, description geometry).
-    pub fn stacked_base_regressor(&self, model: &impl StandardModel, standard: &DMatrix<f64>) -> DMatrix<f64> {
-        combine_columns(standard, self.columns.iter().map(Vec::as_slice), &model.symbols().values)
-    }
-
-    /// Evaluates the base regressor `Y_b(q, q̇, q̇_r, q̈_r)` (n rows × B columns) with the model's symbol values.
-    pub fn base_regressor(
-        &self,
-        model: &impl StandardModel,
-        q: &[f64],
-        qd: &[f64],
-        qrd: &[f64],
-        qrdd: &[f64],
-    ) -> Result<Vec<Vec<f64>>, crate::dynamics::ModelError> {
-        let state = [q.to_vec(), qd.to_vec(), qrd.to_vec(), qrdd.to_vec()];
-        let standard = model.stacked_regressor(std::slice::from_ref(&state), None)?;
-        let w = self.stacked_base_regressor(model, &standard);
-        Ok(w.row_iter().map(|r| r.iter().copied().collect()).collect())
-    }
-
     /// The base regressor as polynomials of the expanded model: `[i][b]` is row `i`, column `b`.
     pub fn symbolic_regressor(&self, model: &SymbolicModel) -> Vec<Vec<Poly>> {
         (0..model.dof())
@@ -792,46 +600,12 @@ impl Grouping {
     }
 }
 
-/// One link of the joint-frame chain at the description's geometry (see [`joint_frame_chain`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JointFrame {
-    /// Rotation of `X_j = T(J_{j−1} ← J_j(q_j = 0))`.
-    pub rotation: [[f64; 3]; 3],
-    /// Translation of `X_j`.
-    pub translation: [f64; 3],
-    /// Rotation of `T(J_j ← F_j)`: link frame to joint frame.
-    pub from_link_rotation: [[f64; 3]; 3],
-    /// Translation of `T(J_j ← F_j)`.
-    pub from_link_translation: [f64; 3],
-    /// Revolute (`Rz(q)` after `X_j`) or prismatic (`Tz(q)`).
-    pub kind: JointKind,
-}
+impl BaseColumns for Grouping {
+    fn standard_count(&self) -> usize {
+        self.standard_count
+    }
 
-/// The chain of joint frames `J_j` of the grouping, evaluated at the description's geometry: the motion of joint `j`
-/// is `T(J_{j−1} ← J_j(q)) = X_j · Rz(q_j)` (revolute) or `X_j · Tz(q_j)` (prismatic), `J_{−1}` being the base frame.
-/// The closed-form base parameters of [`group_parameters`] are standard parameters of links in these frames, so a
-/// Newton–Euler recursion over this chain with those parameters reproduces the model.
-pub fn joint_frame_chain(model: &impl StandardModel, robot: &Robot) -> Vec<JointFrame> {
-    let sym = SymbolLookup(&model.symbols().names);
-    let env = Env::new().with(VarKind::Symbol, &model.symbols().values);
-    let frames: Vec<(Change, Change)> = (0..robot.dof()).map(|j| joint_frames(robot, j, &sym)).collect();
-    let value = |t: &[Poly; 3]| -> [f64; 3] { std::array::from_fn(|i| t[i].eval(&env)) };
-    (0..robot.dof())
-        .map(|j| {
-            let x = if j == 0 { frames[0].1.clone() } else { frames[j - 1].0.then_after(&frames[j].1) };
-            JointFrame {
-                rotation: x.r,
-                translation: value(&x.t),
-                from_link_rotation: frames[j].0.r,
-                from_link_translation: value(&frames[j].0.t),
-                kind: robot.joints[j].kind,
-            }
-        })
-        .collect()
-}
-
-/// The standard parameters `p` (polynomials) of a body expressed in a new frame `x_new = r x + t`, numeric `r`, `t`.
-pub fn change_parameters_numeric(r: &[[f64; 3]; 3], t: &[f64; 3], p: &[Poly; 10]) -> [Poly; 10] {
-    let change = Change { r: *r, t: std::array::from_fn(|i| Poly::constant(t[i])) };
-    change_parameters(&change, p)
+    fn base_columns(&self, symbols: &[f64]) -> Vec<Vec<(usize, f64)>> {
+        evaluate_columns(self.columns.iter().map(Vec::as_slice), symbols)
+    }
 }

@@ -17,8 +17,11 @@
 //! ```
 
 pub mod base_params;
+pub mod base_regressor;
 pub mod graph;
 pub mod grouping;
+
+pub use base_regressor::BaseColumns;
 
 use nalgebra::DMatrix;
 

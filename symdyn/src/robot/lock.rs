@@ -15,8 +15,8 @@
 //! geometry, so locking a trailing set of joints (the wrist) changes no DH row. Converted joints lose the symbol
 //! names of their DH entries (their values are kept).
 
-use super::frames::joint_transform;
-use super::{DhConvention, Joint, JointGeometry, JointKind, Robot, Transform, exact_sin_cos};
+use super::{Joint, Robot, Transform};
+use crate::kinematics::frames::{folded_geometry, joint_transform};
 
 /// Why a set of joints cannot be locked.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -115,7 +115,7 @@ pub fn lock_joints(robot: &Robot, locked: &[(usize, f64)]) -> Result<Robot, Lock
                     if shift != [0.0; 3] {
                         joint.inertia = joint.inertia.transformed(&Transform::IDENTITY.rotation, shift);
                     }
-                    pending = Transform { translation: shift, ..Transform::IDENTITY };
+                    pending = Transform::translation(shift);
                 } else {
                     pending = Transform::IDENTITY;
                 }
@@ -126,54 +126,11 @@ pub fn lock_joints(robot: &Robot, locked: &[(usize, f64)]) -> Result<Robot, Lock
     Ok(Robot { joints, ..robot.clone() })
 }
 
-/// The geometry `prefix · T(q)` of a joint as a general frame, and the shift `s` from its old link frame to the new
-/// one (`x_new = x_old + s`; non-zero only for a standard DH revolute joint with `a ≠ 0`).
-fn folded_geometry(joint: &Joint, prefix: &Transform) -> (JointGeometry, [f64; 3]) {
-    match &joint.geometry {
-        JointGeometry::Frame { origin, axis } => {
-            (JointGeometry::Frame { origin: prefix.compose(origin), axis: *axis }, [0.0; 3])
-        }
-        JointGeometry::Dh { convention, a, alpha, d, theta } => {
-            let (sa, ca) = exact_sin_cos(alpha.value);
-            let rz = rot_z(theta.value).compose(&translation([0.0, 0.0, d.value]));
-            let rx = Transform { rotation: [[1.0, 0.0, 0.0], [0.0, ca, -sa], [0.0, sa, ca]], translation: [0.0; 3] };
-            let tx = translation([a.value, 0.0, 0.0]);
-            match (convention, joint.kind) {
-                // Rx(α) Tx(a) Rz(θ) Tz(d) · motion(q): the motion already comes last, along z.
-                (DhConvention::Modified, _) => {
-                    let fixed = rx.compose(&tx).compose(&rz);
-                    (JointGeometry::Frame { origin: prefix.compose(&fixed), axis: [0.0, 0.0, 1.0] }, [0.0; 3])
-                }
-                // Rz(θ) Tz(d + q) Tx(a) Rx(α) = Rz(θ) Tz(d) Tx(a) Rx(α) · translation along Rx(α)ᵀ z.
-                (DhConvention::Standard, JointKind::Prismatic) => {
-                    let fixed = rz.compose(&tx).compose(&rx);
-                    (JointGeometry::Frame { origin: prefix.compose(&fixed), axis: [0.0, sa, ca] }, [0.0; 3])
-                }
-                // Rz(θ + q) Tz(d) Tx(a) Rx(α) = Rz(θ) Tz(d) Rx(α) · Rot(Rx(α)ᵀ z, q) · Tx(a): the new link frame is
-                // the old one moved by −a along its x axis, onto the joint axis.
-                (DhConvention::Standard, JointKind::Revolute) => {
-                    let fixed = rz.compose(&rx);
-                    (JointGeometry::Frame { origin: prefix.compose(&fixed), axis: [0.0, sa, ca] }, [a.value, 0.0, 0.0])
-                }
-            }
-        }
-    }
-}
-
-fn rot_z(angle: f64) -> Transform {
-    let (s, c) = exact_sin_cos(angle);
-    Transform { rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], translation: [0.0; 3] }
-}
-
-fn translation(p: [f64; 3]) -> Transform {
-    Transform { translation: p, ..Transform::IDENTITY }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::dynamics::rnea;
-    use crate::robot::{Drive, DriveTerms, Geom, Limits, StandardInertia};
+    use crate::robot::{DhConvention, Drive, DriveTerms, Geom, JointGeometry, JointKind, Limits, StandardInertia};
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -13,7 +13,6 @@
 //!
 //! For a revolute joint `θ = q + θ_offset`; for a prismatic one `d = q + d_offset`.
 
-pub mod frames;
 pub mod inertia;
 pub mod lock;
 pub mod params;
@@ -23,6 +22,7 @@ pub mod urdf;
 mod urdf_prefilter;
 pub mod validate;
 
+pub use crate::kinematics::Transform;
 pub use inertia::StandardInertia;
 pub use params::{ParameterKind, ParameterLayout, StandardParameter};
 pub use validate::Warning;
@@ -75,71 +75,6 @@ pub enum DhConvention {
     Standard,
     /// Modified (proximal, Craig/Khalil) DH: `Rx(α) Tx(a) Rz(θ) Tz(d)`.
     Modified,
-}
-
-/// A rigid transform with numeric entries: `p' = rotation · p + translation`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Transform {
-    /// Rotation matrix, row-major.
-    pub rotation: [[f64; 3]; 3],
-    /// Translation.
-    pub translation: [f64; 3],
-}
-
-impl Transform {
-    /// The identity transform.
-    pub const IDENTITY: Transform =
-        Transform { rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0; 3] };
-
-    /// `self · other` (apply `other` first).
-    pub fn compose(&self, other: &Transform) -> Transform {
-        let mut rotation = [[0.0; 3]; 3];
-        let mut translation = self.translation;
-        for i in 0..3 {
-            for j in 0..3 {
-                rotation[i][j] = (0..3).map(|k| self.rotation[i][k] * other.rotation[k][j]).sum();
-            }
-            translation[i] += (0..3).map(|k| self.rotation[i][k] * other.translation[k]).sum::<f64>();
-        }
-        Transform { rotation, translation }
-    }
-
-    /// The inverse transform.
-    pub fn inverse(&self) -> Transform {
-        let mut rotation = [[0.0; 3]; 3];
-        let mut translation = [0.0; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                rotation[i][j] = self.rotation[j][i];
-            }
-        }
-        for (i, t) in translation.iter_mut().enumerate() {
-            *t = -(0..3).map(|k| rotation[i][k] * self.translation[k]).sum::<f64>();
-        }
-        Transform { rotation, translation }
-    }
-
-    /// Applies the transform to a point.
-    pub fn apply(&self, p: [f64; 3]) -> [f64; 3] {
-        let mut out = self.translation;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o += (0..3).map(|k| self.rotation[i][k] * p[k]).sum::<f64>();
-        }
-        out
-    }
-
-    /// The URDF origin transform: translation `xyz`, rotation `Rz(yaw) Ry(pitch) Rx(roll)`.
-    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
-        let (sr, cr) = exact_sin_cos(rpy[0]);
-        let (sp, cp) = exact_sin_cos(rpy[1]);
-        let (sy, cy) = exact_sin_cos(rpy[2]);
-        let rotation = [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ];
-        Transform { rotation, translation: xyz }
-    }
 }
 
 /// The relative rounding below which a published number is taken as exact: an angle within `ROUNDING · max(1, |kπ/2|)`

@@ -101,12 +101,12 @@
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::f64::consts::PI;
 
-use super::frames::axis_rotation;
 use super::urdf_prefilter;
 use super::{
     DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, ROUNDING, Robot,
     StandardInertia, Transform, Warning, exact_sin_cos, quarter_turns, snap_angle,
 };
+use crate::kinematics::transform::axis_rotation;
 use urdf_rs::JointType;
 
 /// What to do with links that hang off the chain through movable joints (a gripper's fingers).
