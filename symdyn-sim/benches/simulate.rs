@@ -5,8 +5,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::{Puma5603Dof, Scara};
 use std::hint::black_box;
+use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Controller, Measurement, Reference, RobotModel};
-use symdyn_sim::trajectory::{MotionCycle, Profile};
 use symdyn_sim::{Actuation, Drive, Drives, Simulation};
 
 /// PD + gravity with the controller's own parameter copy.

@@ -116,6 +116,7 @@ pub mod payload;
 pub use multistep::{LockMap, MultistepReport, run_multistep};
 pub use payload::{LoadRow, Payload, PayloadReport, run_payload};
 
+use symdyn_control::motion::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
 use symdyn_control::strategy::influences_from_model;
 use symdyn_control::{
     CompositeAdaptation, ControlError, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy, StrategyError,
@@ -125,7 +126,6 @@ use symdyn_control::{
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
 use crate::simulation::{Actuation, SimError, Simulation, VelocityMeasurement};
-use crate::trajectory::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
 
 /// Which reference motion the test runs.
 #[derive(Debug, Clone, Copy, PartialEq)]

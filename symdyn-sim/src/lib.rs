@@ -7,7 +7,9 @@
 //! - [`integrate`]: RK4 and Dormand–Prince 5(4) over one sampling interval.
 //! - [`simulation`]: the plant and the sampled-data loop ([`Simulation`]), divergence detection.
 //! - [`log`]: every signal per sample, summaries, CSV.
-//! - [`trajectory`]: quintic and trapezoidal segments, motion cycles with phase labels, Fourier excitation.
+//! - [`trajectory`]: the motion types of `symdyn_control::motion` (their one home, shared with the controllers and
+//!   the identification) under this crate's path: quintic and trapezoidal segments, motion cycles with phase labels,
+//!   Fourier excitation, joint limits, CSV export.
 //! - [`convergence`]: the paper's convergence test of the Slotine–Li controller (Tables 1 and 2) from `scale` ×
 //!   the true parameters, with its tuned defaults, the multistep procedure and payload identification.
 //!
@@ -17,7 +19,7 @@
 //! use generated::Scara;
 //! use symdyn_control::{Controller, Measurement, Reference, RobotModel};
 //! use symdyn_sim::{Actuation, Drive, Drives, Simulation};
-//! use symdyn_sim::trajectory::{MotionCycle, Profile};
+//! use symdyn_control::motion::{MotionCycle, Profile};
 //!
 //! struct PdGravity { kp: [f64; 4], kd: [f64; 4], beta: [f64; 15] }
 //! impl Controller<4> for PdGravity {
@@ -51,7 +53,9 @@ pub mod drive;
 pub mod integrate;
 pub mod log;
 pub mod simulation;
-pub mod trajectory;
+
+/// The motion types, whose one home is [`symdyn_control::motion`], under this crate's path.
+pub use symdyn_control::motion as trajectory;
 
 pub use drive::{CurrentLoop, DaConverter, DcMotor, Drive, DriveError, Drives, Encoder};
 pub use log::{Log, Sample, Saturation, SaturationCounts};

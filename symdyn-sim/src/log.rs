@@ -231,11 +231,7 @@ impl<const N: usize> Log<N> {
     }
 }
 
-/// The phase's name in CSV files: `acceleration`, `constant_velocity`, `standstill`.
+/// The phase's name in CSV files: `acceleration`, `constant_velocity`, `standstill` ([`Phase::name`]).
 pub fn phase_name(phase: Phase) -> &'static str {
-    match phase {
-        Phase::Acceleration => "acceleration",
-        Phase::ConstantVelocity => "constant_velocity",
-        Phase::Standstill => "standstill",
-    }
+    phase.name()
 }

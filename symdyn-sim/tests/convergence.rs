@@ -9,13 +9,13 @@ mod common;
 
 use common::assert_close;
 use generated::{Puma560, Puma5603Dof, Scara};
+use symdyn_control::motion::{Limit, TrajectoryError};
 use symdyn_control::{ControlError, Phase, RobotModel, Trajectory};
 use symdyn_sim::Drive;
 use symdyn_sim::convergence::{
     self, ConvergenceConfig, ConvergenceError, LockMap, MotionKind, Payload, SIGNIFICANT_TORQUE_SHARE,
     accuracy_percent, parameter_rows,
 };
-use symdyn_sim::trajectory::{Limit, TrajectoryError};
 
 fn scara_config() -> ConvergenceConfig<4, 15> {
     let gear = Scara.velocity_limits().map(Drive::default_gear);

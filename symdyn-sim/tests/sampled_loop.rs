@@ -6,8 +6,8 @@ mod common;
 
 use common::{PdGravity, Scripted, WithEstimates, ZeroTorque, assert_close, scara_cycle, scara_pd};
 use generated::{Emps, Scara};
+use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Phase, Reference, RobotModel, Trajectory};
-use symdyn_sim::trajectory::{MotionCycle, Profile};
 use symdyn_sim::{
     Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, SimError, Simulation, VelocityMeasurement,
 };

@@ -2,8 +2,8 @@
 //! `symdyn_control::Controller`.
 #![allow(dead_code)]
 
+use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Controller, Measurement, Reference, RobotModel};
-use symdyn_sim::trajectory::{MotionCycle, Profile};
 
 /// PD + gravity: `τ = K_P (q_d − q) + K_D (q̇_d − q̇) + D̂(q)` with the controller's own parameter copy.
 pub struct PdGravity<M, const N: usize, const B: usize> {

@@ -1,15 +1,12 @@
 //! Composite motion cycles like the paper's: joint groups moved between poses, dwells, the whole repeated; every
 //! instant labelled acceleration, constant velocity or standstill.
 
-use symdyn_control::{Phase, Reference, Trajectory};
-
-use super::{JointLimits, Profile, Segment, TrajectoryError};
+use super::{JointLimits, Phase, Profile, Reference, Segment, Trajectory, TrajectoryError};
 
 /// A sequence of rest-to-rest segments run `repeats` times; after the last one the final pose is held.
 ///
 /// ```
-/// use symdyn_control::{Phase, Trajectory};
-/// use symdyn_sim::trajectory::{MotionCycle, Profile};
+/// use symdyn_control::motion::{MotionCycle, Phase, Profile, Trajectory};
 ///
 /// let ramp = Profile::Trapezoidal { ramp_fraction: 0.25 };
 /// let cycle = MotionCycle::builder([0.0, 0.0])

@@ -1,12 +1,13 @@
-//! Trajectories: boundary values and continuity at segment joins, derivatives consistent with positions, phase
-//! labels, limit errors, Fourier series within limits, CSV export.
+//! The motion types: segments' boundary values and continuity at joins, derivatives consistent with positions,
+//! phase labels, limit errors, Fourier series (exact against grid extremes, within limits, at rest at the ends),
+//! sampling and CSV export.
 
-mod common;
+// Checks index several arrays in lockstep.
+#![allow(clippy::needless_range_loop)]
 
-use common::{assert_close, scara_cycle};
-use symdyn_control::{Phase, Trajectory};
-use symdyn_sim::trajectory::{
-    self, FourierJoint, FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, Segment, TrajectoryError,
+use symdyn_control::motion::{
+    self, FourierJoint, FourierTrajectory, JointLimits, Limit, MotionCycle, Phase, Profile, Segment, Trajectory,
+    TrajectoryError,
 };
 
 const RAMP: Profile = Profile::Trapezoidal { ramp_fraction: 0.25 };
@@ -274,7 +275,7 @@ fn fourier_scaling_uses_the_tightest_limit() {
 fn trajectory_csv_header_and_rows() {
     let cycle = scara_cycle(1);
     let mut out = Vec::new();
-    trajectory::write_csv(&cycle, 0.01, &mut out).expect("writes");
+    motion::write_csv(&cycle, 0.01, &mut out).expect("writes");
     let text = String::from_utf8(out).expect("utf-8");
     let lines: Vec<&str> = text.lines().collect();
     let rows = (cycle.duration() / 0.01).round() as usize + 1;
@@ -284,7 +285,188 @@ fn trajectory_csv_header_and_rows() {
     assert_eq!(last.len(), 14);
     assert_close(last[0].parse::<f64>().expect("t"), cycle.duration(), 1e-9, "last time");
     assert!(["acceleration", "constant_velocity", "standstill"].contains(&last[13]), "{}", last[13]);
-    let samples = trajectory::sample(&cycle, 0.01).expect("samples");
+    let samples = motion::sample(&cycle, 0.01).expect("samples");
     assert_eq!(samples.len(), rows);
-    assert_eq!(trajectory::sample(&cycle, 0.0).expect_err("dt"), TrajectoryError::BadSamplePeriod { value: 0.0 });
+    assert_eq!(motion::sample(&cycle, 0.0).expect_err("dt"), TrajectoryError::BadSamplePeriod { value: 0.0 });
+}
+
+/// Asserts `|got − want| ≤ tol`, printing both.
+#[track_caller]
+fn assert_close(got: f64, want: f64, tol: f64, what: &str) {
+    assert!((got - want).abs() <= tol, "{what}: got {got}, want {want} (tolerance {tol})");
+}
+
+/// A four-joint test cycle: joints 1, 2 out and joint 3 up, joint 4 alone, dwells, back home (6.4 s per round).
+fn scara_cycle(repeats: usize) -> MotionCycle<4> {
+    let home = [0.0, 0.0, 0.05, 0.0];
+    MotionCycle::builder(home)
+        .move_joints(&[(0, 1.0), (1, -0.8)], 1.2, RAMP)
+        .dwell(0.3)
+        .move_joints(&[(2, 0.15)], 0.8, Profile::Quintic)
+        .move_joints(&[(3, 1.5)], 0.8, RAMP)
+        .dwell(0.3)
+        .move_to([-0.6, 0.9, 0.1, -1.0], 1.5, RAMP)
+        .dwell(0.2)
+        .move_to(home, 1.3, Profile::Quintic)
+        .build(repeats)
+        .expect("the test cycle is valid")
+}
+
+/// A seeded random series of three joints with different numbers of harmonics, not at rest at the ends.
+fn random_series(seed: u64) -> FourierTrajectory<3> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let joints = [(0.1, 4), (-0.3, 6), (0.0, 1)].map(|(offset, harmonics)| {
+        let mut draw = || (1..=harmonics).map(|_| rng.random_range(-1.0..=1.0)).collect::<Vec<f64>>();
+        FourierJoint { offset, sine: draw(), cosine: draw() }
+    });
+    FourierTrajectory::from_coefficients(0.3, joints, 2.5).expect("finite coefficients")
+}
+
+#[test]
+fn fourier_velocity_and_acceleration_are_central_differences_of_the_position() {
+    for series in [random_series(1), random_series(2).with_rest_at_the_ends()] {
+        let h = 1e-5;
+        for k in 0..40 {
+            let t = -1.0 + 0.37 * k as f64;
+            let (q_minus, qd_minus, _) = series.state(t - h);
+            let (q_plus, qd_plus, _) = series.state(t + h);
+            let (_, qd, qdd) = series.state(t);
+            for j in 0..3 {
+                let scale = 1.0 + qd[j].abs() + qdd[j].abs();
+                let num_qd = (q_plus[j] - q_minus[j]) / (2.0 * h);
+                let num_qdd = (qd_plus[j] - qd_minus[j]) / (2.0 * h);
+                assert_close(num_qd, qd[j], 1e-7 * scale, &format!("q̇{} at t = {t}: central difference", j + 1));
+                assert_close(num_qdd, qdd[j], 1e-6 * scale, &format!("q̈{} at t = {t}: central difference", j + 1));
+            }
+        }
+        // The trajectory is the series inside [0, duration).
+        let inside = series.reference(1.1);
+        assert_eq!((inside.q, inside.qd, inside.qdd), series.state(1.1));
+    }
+}
+
+#[test]
+fn fourier_exact_extremes_are_never_below_the_grid_extremes() {
+    for seed in 1..6 {
+        let series = random_series(seed);
+        let exact: Vec<_> = (0..3).map(|j| series.extremes(j)).collect();
+        for points in [2, 50, 400, 5000, 100_000] {
+            let grid = series.grid_extremes(points);
+            for j in 0..3 {
+                let (e, g) = (exact[j], grid[j]);
+                let what = format!("seed {seed}, q{}, {points} points", j + 1);
+                let tol = 1e-12 * (1.0 + e.acceleration);
+                assert!(
+                    e.position_min <= g.position_min + tol,
+                    "{what}: min {} vs grid {}",
+                    e.position_min,
+                    g.position_min
+                );
+                assert!(
+                    e.position_max >= g.position_max - tol,
+                    "{what}: max {} vs grid {}",
+                    e.position_max,
+                    g.position_max
+                );
+                assert!(e.velocity >= g.velocity - tol, "{what}: velocity {} vs grid {}", e.velocity, g.velocity);
+                assert!(
+                    e.acceleration >= g.acceleration - tol,
+                    "{what}: acceleration {} vs grid {}",
+                    e.acceleration,
+                    g.acceleration
+                );
+                if points == 100_000 {
+                    // A fine grid comes within its spacing of the exact peaks.
+                    assert_close(g.velocity, e.velocity, 1e-6 * e.velocity, &what);
+                    assert_close(g.position_max, e.position_max, 1e-6, &what);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn fourier_rest_at_the_ends_and_shrinking_within_the_limits() {
+    let limits = JointLimits {
+        position: [[-0.5, 0.6], [-1.0, 0.2], [-0.3, 0.3]],
+        velocity: [0.4, 0.5, 0.3],
+        acceleration: [1.0, 2.0, 0.5],
+    };
+    let loose = random_series(3);
+    let series = FourierTrajectory::from_coefficients(0.3, loose.joints().clone(), 2.0)
+        .expect("finite")
+        .with_rest_at_the_ends()
+        .shrunk_to_limits(&limits, 0.9, 200)
+        .expect("offsets inside");
+    for t in [0.0, series.period(), series.duration()] {
+        let (_, qd, qdd) = series.state(t);
+        assert!(qd.iter().chain(&qdd).all(|v| v.abs() < 1e-12), "at rest at t = {t}: q̇ {qd:?}, q̈ {qdd:?}");
+    }
+    for joint in series.joints() {
+        let moment: f64 = joint.cosine.iter().enumerate().map(|(l, b)| (l + 1) as f64 * b).sum();
+        assert!(joint.sine.iter().sum::<f64>().abs() < 1e-12 && moment.abs() < 1e-12, "{joint:?}");
+    }
+    // Whole periods: the motion ends where it starts, and holds that position before and after.
+    assert_eq!(series.end(), series.start());
+    let (before, after) = (series.reference(-1.0), series.reference(series.duration() + 1.0));
+    assert_eq!((before.phase, after.phase), (Phase::Standstill, Phase::Standstill));
+    assert_eq!((before.q, after.q, after.qd), (series.start(), series.start(), [0.0; 3]));
+    // Within 90 % on the grid, and the exact extremes within the limits themselves.
+    let grid = series.grid_extremes(200);
+    for j in 0..3 {
+        let (g, e) = (grid[j], series.extremes(j));
+        let offset = series.joints()[j].offset;
+        let [lo, hi] = limits.position[j];
+        let used = [
+            (g.position_max - offset) / (hi - offset),
+            (offset - g.position_min) / (offset - lo),
+            g.velocity / limits.velocity[j],
+            g.acceleration / limits.acceleration[j],
+        ];
+        assert!(used.iter().all(|u| *u <= 0.9 + 1e-12), "q{}: {used:?}", j + 1);
+        assert!(e.position_min >= lo && e.position_max <= hi, "q{}: {e:?}", j + 1);
+        assert!(e.velocity <= limits.velocity[j] && e.acceleration <= limits.acceleration[j], "q{}: {e:?}", j + 1);
+    }
+    // Never scaled up: a series already well inside is unchanged.
+    let calm = series.clone().shrunk_to_limits(&limits, 1.0, 200).expect("inside");
+    assert_eq!(calm, series);
+    // A fractional number of periods ends between periods, and holds that.
+    let part = FourierTrajectory::from_coefficients(0.3, loose.joints().clone(), 2.5).expect("finite");
+    let end = part.reference(part.duration() + 0.1).q;
+    let last = part.state(part.duration()).0;
+    for j in 0..3 {
+        assert_close(end[j], last[j], 1e-12, "the end position");
+    }
+    // Bad settings are errors, not panics.
+    let err = series.clone().shrunk_to_limits(&limits, 1.5, 200).expect_err("fraction");
+    assert_eq!(err, TrajectoryError::BadFraction { value: 1.5 });
+    let mut outside = limits;
+    outside.position[1] = [0.0, 1.0];
+    let err = series.clone().shrunk_to_limits(&outside, 0.9, 200).expect_err("offset below the range");
+    assert!(matches!(err, TrajectoryError::OutOfLimits { joint: 1, limit: Limit::Position, .. }), "{err}");
+    let err = FourierTrajectory::from_coefficients(0.3, loose.joints().clone(), 0.0).expect_err("periods");
+    assert_eq!(err, TrajectoryError::BadPeriods { value: 0.0 });
+    let mut bad = loose.joints().clone();
+    bad[2].cosine[0] = f64::NAN;
+    let err = FourierTrajectory::from_coefficients(0.3, bad, 1.0).expect_err("NaN");
+    assert!(matches!(&err, TrajectoryError::BadCoefficient { joint: 2, what, .. } if what == "b1"), "{err}");
+}
+
+#[test]
+fn motion_csv_has_no_phase_column_and_every_cell_a_number() {
+    let series = random_series(4);
+    let mut out = Vec::new();
+    motion::write_motion_csv(&series, 0.05, &mut out).expect("writes");
+    let text = String::from_utf8(out).expect("utf-8");
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|c| c.parse().expect("a number")).collect()).collect();
+    assert_eq!(rows.len(), motion::sample(&series, 0.05).expect("samples").len());
+    let row = &rows[37];
+    let r = series.reference(row[0]);
+    let want: Vec<f64> = r.q.iter().chain(&r.qd).chain(&r.qdd).copied().collect();
+    assert_eq!(row[1..], want[..], "row 37 is the reference at t = {}", row[0]);
+    let err = motion::write_motion_csv(&series, -1.0, Vec::new()).expect_err("dt");
+    assert_eq!(err, TrajectoryError::BadSamplePeriod { value: -1.0 });
 }

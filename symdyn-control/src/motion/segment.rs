@@ -1,9 +1,7 @@
 //! Point-to-point segments: rest-to-rest moves between two poses with a quintic or trapezoidal profile shared by all
 //! joints, and dwells.
 
-use symdyn_control::{Phase, Reference, Trajectory};
-
-use super::{JointLimits, Limit, TrajectoryError};
+use super::{JointLimits, Limit, Phase, Reference, Trajectory, TrajectoryError};
 
 /// The time profile of a move; every joint follows `q = q₀ + (q₁ − q₀)·s(t/T)` with the same `s`.
 #[derive(Debug, Clone, Copy, PartialEq)]
