@@ -1,5 +1,6 @@
 //! Designs an excitation trajectory for a built-in robot and writes it as CSV, ready for a robot, the simulator
-//! (it implements `symdyn_control::Trajectory`) or `symdyn identify` once the torques are measured.
+//! (a `symdyn_control::motion::FourierTrajectory`, so a `Trajectory`) or `symdyn identify` once the torques are
+//! measured.
 //!
 //! ```text
 //! cargo run --release -p symdyn-ident --example identify_excitation [-- ROBOT [OUT.csv]]
@@ -10,10 +11,11 @@
 //! model's position and velocity limits and 10 rad/s² of acceleration, optimized for the condition number of the
 //! stacked base regressor with viscous, Coulomb and offset friction columns.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use symdyn_control::Trajectory;
+use symdyn_control::motion::save_motion_csv;
 use symdyn_ident::idim::{ExcitationOptions, design_excitation};
 use symdyn_model::RobotModel;
 
@@ -36,7 +38,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn run<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, out: &PathBuf) -> Result<(), String> {
+fn run<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, out: &Path) -> Result<(), String> {
     let options = ExcitationOptions::<N> { iterations: 300, ..ExcitationOptions::default() };
     let ex = design_excitation(model, &options).map_err(|e| e.to_string())?;
     eprintln!(
@@ -47,8 +49,7 @@ fn run<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, out: &Pat
         ex.evaluations,
         ex.trajectory.duration()
     );
-    let mut file = std::io::BufWriter::new(std::fs::File::create(out).map_err(|e| format!("{}: {e}", out.display()))?);
-    ex.trajectory.write_csv(&mut file, 1e-3).map_err(|e| format!("{}: {e}", out.display()))?;
+    save_motion_csv(&ex.trajectory, 1e-3, out).map_err(|e| e.to_string())?;
     eprintln!("written to {}", out.display());
     Ok(())
 }

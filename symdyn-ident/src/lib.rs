@@ -9,7 +9,8 @@
 pub mod arx;
 pub mod data;
 /// Dynamic parameters of a robot from measured motion and torques: IDIM least squares on the base regressor,
-/// excitation trajectories, validation, physical consistency and payload identification.
+/// excitation trajectories (the Fourier series of `symdyn_control::motion`, the home of the motion types, with
+/// optimized coefficients), validation, physical consistency and payload identification.
 pub mod idim;
 pub mod linear;
 pub mod pidf;

@@ -195,11 +195,12 @@ fn too_short_a_record_is_an_error() {
 #[test]
 fn a_joint_that_does_not_move_makes_the_regressor_rank_deficient() {
     let model = Puma5603Dof;
-    let mut trajectory = puma_excitation();
-    for l in 0..trajectory.harmonics() {
-        trajectory.a[l][0] = 0.0;
-        trajectory.b[l][0] = 0.0;
-    }
+    let excitation = puma_excitation();
+    let mut joints = excitation.joints().clone();
+    joints[0].sine.fill(0.0);
+    joints[0].cosine.fill(0.0);
+    let trajectory = FourierTrajectory::from_coefficients(excitation.base_frequency(), joints, excitation.periods())
+        .expect("finite coefficients");
     let layout = Layout::new(&model, &FrictionTerms::default());
     let truth = model.nominal_base_parameters().to_vec();
     let record = simulate(&model, &layout, &truth, &trajectory, 200.0).expect("simulated");

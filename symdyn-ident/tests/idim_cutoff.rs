@@ -6,6 +6,8 @@
 use generated::Emps;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use symdyn_control::Trajectory;
+use symdyn_control::motion::FourierJoint;
 use symdyn_ident::idim::filter::Butterworth;
 use symdyn_ident::idim::{
     CutoffReason, CutoffRule, FourierTrajectory, IdentifyOptions, Preprocess, Record, VelocitySignal, choose_cutoff,
@@ -26,13 +28,12 @@ fn fourier<const N: usize>(base: f64, top: [usize; N], amplitude: f64, periods: 
     let coefficient = |l: usize, j: usize, phase: f64| {
         if l < top[j] { amplitude / (l + 1) as f64 * (phase + l as f64 + j as f64).cos() } else { 0.0 }
     };
-    FourierTrajectory {
-        frequency: base,
-        periods,
-        offset: [0.1; N],
-        a: (0..harmonics).map(|l| std::array::from_fn(|j| coefficient(l, j, 0.3))).collect(),
-        b: (0..harmonics).map(|l| std::array::from_fn(|j| coefficient(l, j, 1.9))).collect(),
-    }
+    let joints = std::array::from_fn(|j| FourierJoint {
+        offset: 0.1,
+        sine: (0..harmonics).map(|l| coefficient(l, j, 0.3)).collect(),
+        cosine: (0..harmonics).map(|l| coefficient(l, j, 1.9)).collect(),
+    });
+    FourierTrajectory::from_coefficients(base, joints, periods as f64).expect("finite coefficients")
 }
 
 /// Samples `trajectory` at 1 kHz with position noise `sigma_q` and, if `sigma_qd` is given, measured velocities
@@ -44,7 +45,7 @@ fn record<const N: usize>(
     seed: u64,
 ) -> Record {
     let rate = 1000.0;
-    let count = (trajectory.periods as f64 / trajectory.frequency * rate) as usize;
+    let count = (trajectory.duration() * rate) as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let time: Vec<f64> = (0..count).map(|k| k as f64 / rate).collect();
     let (mut q, mut qd, mut tau) = (Vec::new(), Vec::new(), Vec::new());

@@ -3,6 +3,7 @@
 
 use generated::Puma5603Dof;
 use nalgebra::DMatrix;
+use symdyn_control::motion::write_motion_csv;
 use symdyn_control::{Phase, Trajectory};
 use symdyn_ident::idim::excitation::regressor_condition;
 use symdyn_ident::idim::{ExcitationOptions, FrictionTerms, Layout, design_excitation};
@@ -108,7 +109,7 @@ fn the_optimizer_lowers_the_condition_number_of_the_column_scaled_regressor() {
 fn the_csv_export_has_the_documented_columns() {
     let ex = design_excitation(&Puma5603Dof, &ExcitationOptions { iterations: 3, ..options() }).expect("designed");
     let mut out = Vec::new();
-    ex.trajectory.write_csv(&mut out, 0.01).expect("written");
+    write_motion_csv(&ex.trajectory, 0.01, &mut out).expect("written");
     let text = String::from_utf8(out).expect("UTF-8");
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("t,q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3"));

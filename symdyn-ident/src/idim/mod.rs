@@ -70,7 +70,8 @@
 //!
 //! [`consistency`] checks the estimate for physical consistency (a completion to standard parameters with every
 //! link's pseudo-inertia positive definite) and offers the nearest consistent estimate; [`payload`] identifies a
-//! load on the last link of a known robot; [`excitation`] designs Fourier-series excitation trajectories.
+//! load on the last link of a known robot; [`excitation`] designs Fourier-series excitation trajectories
+//! (the series is `symdyn_control::motion::FourierTrajectory`, shared with the simulator).
 //!
 //! ```
 //! use generated::Emps;
