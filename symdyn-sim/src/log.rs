@@ -190,7 +190,7 @@ impl<const N: usize> Log<N> {
         for (k, s) in self.samples.iter().enumerate() {
             use std::fmt::Write as _;
             line.clear();
-            let _ = write!(line, "{},{}", s.t, phase_name(s.phase));
+            let _ = write!(line, "{},{}", s.t, s.phase.key());
             for signal in [
                 &s.q_ref,
                 &s.qd_ref,
@@ -228,14 +228,5 @@ impl<const N: usize> Log<N> {
         let mut w = std::io::BufWriter::new(file);
         self.write_csv(&mut w).map_err(io)?;
         w.flush().map_err(io)
-    }
-}
-
-/// The phase's name in CSV files: `acceleration`, `constant_velocity`, `standstill`.
-pub fn phase_name(phase: Phase) -> &'static str {
-    match phase {
-        Phase::Acceleration => "acceleration",
-        Phase::ConstantVelocity => "constant_velocity",
-        Phase::Standstill => "standstill",
     }
 }

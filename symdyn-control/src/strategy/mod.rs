@@ -329,10 +329,6 @@ impl PhaseMask {
     pub fn phases(self) -> impl Iterator<Item = Phase> {
         [Phase::Acceleration, Phase::ConstantVelocity, Phase::Standstill].into_iter().filter(move |p| self.contains(*p))
     }
-    /// The name of a phase as written in strategy files ([`Phase::key`]).
-    pub fn phase_name(phase: Phase) -> &'static str {
-        phase.key()
-    }
     /// Parses a phase name of strategy files (`acceleration`, `constant_velocity`, `standstill`, `all`).
     pub fn parse(name: &str) -> Option<PhaseMask> {
         if name == "all" {
@@ -347,7 +343,7 @@ impl std::fmt::Display for PhaseMask {
         if self.is_empty() {
             return f.write_str("frozen");
         }
-        let names: Vec<&str> = self.phases().map(PhaseMask::phase_name).collect();
+        let names: Vec<&str> = self.phases().map(Phase::key).collect();
         f.write_str(&names.join("+"))
     }
 }

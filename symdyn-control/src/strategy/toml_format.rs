@@ -345,7 +345,7 @@ pub(super) fn write(strategy: &Strategy) -> String {
                 .enable
                 .iter()
                 .map(|&(g, mask)| {
-                    let phases = mask.phases().map(|p| quoted(PhaseMask::phase_name(p))).collect();
+                    let phases = mask.phases().map(|p| quoted(p.key())).collect();
                     format!("{} = {}", group_name(g), list(phases))
                 })
                 .collect();
