@@ -1,14 +1,9 @@
 //! `symdyn d2c`: the zero-order-hold continuous equivalent of a discrete transfer function given by its coefficients
 //! in `z⁻¹`, and the continuous-model report shared with `symdyn ident`.
 //!
-//! The discrete model is `G(z) = (b₀ + b₁z⁻¹ + … + b_k z⁻ᵏ) / (1 + a₁z⁻¹ + … + a_n z⁻ⁿ)`. The library's
-//! [`ArxModel`] has no `z⁰` term in its numerator, so the command maps the other cases onto it exactly:
-//!
-//! - leading zeros `b₀ = … = b_d = 0` are a delay of `d` samples (the paper's eq. 9 is written with `b₀ = 0`, which
-//!   is no delay at all); the delay becomes the dead time `d·ts`;
-//! - a direct feedthrough `b₀ ≠ 0` is split off: `G(z) = b₀ + G'(z)` with the strictly proper
-//!   `G'(z) = Σ (bᵢ − b₀aᵢ) z⁻ⁱ / A(z⁻¹)`. A constant gain is its own zero-order-hold equivalent, so the continuous
-//!   model is `b₀ + G'(s)`, with `G'(s)` from [`d2c`] — a proper (not strictly proper) `G(s)`.
+//! The discrete model is `G(z) = (b₀ + b₁z⁻¹ + … + b_k z⁻ᵏ) / (1 + a₁z⁻¹ + … + a_n z⁻ⁿ)`, converted by
+//! [`d2c_coefficients`] (leading zeros of the numerator are a delay, a non-zero `b₀` a direct feedthrough; its
+//! documentation has the details).
 //!
 //! The gain `K` reported is the one of the paper's eq. 10: the DC gain, or, for `k` integrators, the value of
 //! `sᵏ G(s)` at `s = 0`. A real pole slower than the integrator threshold (`--integrator-below`, default
@@ -17,13 +12,16 @@
 
 use std::io::Write;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use nalgebra::Complex;
 use serde::Serialize;
-use symdyn_ident::arx::ArxModel;
-use symdyn_ident::linear::{ContinuousModel, Factorized, d2c};
+use symdyn_ident::joint::arx::ArxModel;
+use symdyn_ident::joint::linear::{
+    ContinuousModel, Factorized, FirstOrder, SecondOrder, d2c, d2c_coefficients, default_integrator_rate,
+};
 
 use crate::args::parse_list;
+use crate::format::{g5, signed_sum, z_power};
 
 /// Arguments of `symdyn d2c`.
 #[derive(Debug, Clone, clap::Args)]
@@ -162,22 +160,20 @@ impl Continuous {
     }
 }
 
-/// The default integrator threshold for period `ts`: `10⁻³/ts` rad/s (a discrete pole within 0.1 % of `z = 1`).
-pub fn default_integrator_below(ts: f64) -> f64 {
-    1e-3 / ts
-}
-
 /// The continuous equivalent of an ARX model (with its delay as dead time).
 pub fn continuous_of(model: &ArxModel, integrator_below: Option<f64>) -> Result<Continuous> {
     let c = d2c(model).context("no continuous equivalent")?;
-    Ok(Continuous::new(c, integrator_below.unwrap_or_else(|| default_integrator_below(model.ts))))
+    Ok(Continuous::new(c, integrator_below.unwrap_or_else(|| default_integrator_rate(model.ts))))
 }
 
 /// Parses the coefficients, converts and prints.
 pub fn run(args: &D2cArgs, out: &mut impl Write) -> Result<()> {
     let num = parse_list("--num", &args.num)?;
     let den = parse_list("--den", &args.den)?;
-    let continuous = convert(&num, &den, args.ts, args.integrator_below)?;
+    let model = d2c_coefficients(&num, &den, args.ts)
+        .with_context(|| format!("--num {} --den {}: no continuous equivalent", args.num, args.den))?;
+    let continuous =
+        Continuous::new(model, args.integrator_below.unwrap_or_else(|| default_integrator_rate(args.ts)));
     if args.json {
         serde_json::to_writer(&mut *out, &continuous.json())?;
         writeln!(out)?;
@@ -189,79 +185,6 @@ pub fn run(args: &D2cArgs, out: &mut impl Write) -> Result<()> {
         continuous.write_text("  ", out)?;
     }
     Ok(())
-}
-
-/// The continuous equivalent of `num(z⁻¹)/den(z⁻¹)` (coefficients from `z⁰` on; see the module documentation).
-pub fn convert(num: &[f64], den: &[f64], ts: f64, integrator_below: Option<f64>) -> Result<Continuous> {
-    let lead = den[0];
-    if lead == 0.0 {
-        bail!("--den must start with the z⁰ coefficient, which cannot be 0 (write 1,a1,a2,…)");
-    }
-    let a: Vec<f64> = den[1..].iter().map(|v| v / lead).collect();
-    let mut b: Vec<f64> = num.iter().map(|v| v / lead).collect();
-    if b.iter().all(|&v| v == 0.0) {
-        bail!("--num is all zeros: the model has no continuous equivalent worth the name (G = 0)");
-    }
-    // Trailing zeros of the numerator carry nothing.
-    while b.last() == Some(&0.0) {
-        b.pop();
-    }
-    let threshold = integrator_below.unwrap_or_else(|| default_integrator_below(ts));
-    let b0 = b[0];
-    if b0 == 0.0 {
-        // b₁ … : the first non-zero b is at z^{−(d+1)}.
-        let first = b.iter().position(|&v| v != 0.0).unwrap_or(1);
-        let delay = first - 1;
-        if a.is_empty() && b.len() == first + 1 {
-            // b z^{−(d+1)}: the zero-order hold of a gain with a dead time of d + 1 samples.
-            let c = ContinuousModel { num: vec![b[first]], den: vec![1.0], dead_time: (delay + 1) as f64 * ts };
-            return Ok(Continuous::new(c, threshold));
-        }
-        let model = ArxModel { a, b: b[first..].to_vec(), delay, ts };
-        return continuous_of(&model, Some(threshold));
-    }
-    // Direct feedthrough: G = b0 + G' with G' = Σ (bᵢ − b0 aᵢ) z⁻ⁱ / A.
-    let n = a.len().max(b.len() - 1);
-    let coefficient = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
-    let b_rest: Vec<f64> = (1..=n).map(|i| coefficient(&b, i) - b0 * coefficient(&a, i - 1)).collect();
-    if a.is_empty() && b_rest.iter().all(|&v| v == 0.0) {
-        // A pure gain.
-        return Ok(Continuous::new(ContinuousModel { num: vec![b0], den: vec![1.0], dead_time: 0.0 }, threshold));
-    }
-    let strictly_proper = if b_rest.iter().all(|&v| v == 0.0) {
-        ContinuousModel { num: vec![0.0], den: vec![1.0], dead_time: 0.0 }
-    } else {
-        let model = ArxModel { a, b: b_rest, delay: 0, ts };
-        d2c(&model).context("no continuous equivalent of the strictly proper part G(z) − b0")?
-    };
-    // b0 + num/den = (b0·den + num)/den, num padded to den's length (highest first).
-    let den_s = strictly_proper.den.clone();
-    let mut num_s = vec![0.0; den_s.len()];
-    for (i, v) in strictly_proper.num.iter().rev().take(den_s.len()).enumerate() {
-        num_s[den_s.len() - 1 - i] += v;
-    }
-    for (k, d) in den_s.iter().enumerate() {
-        num_s[k] += b0 * d;
-    }
-    Ok(Continuous::new(ContinuousModel { num: num_s, den: den_s, dead_time: 0.0 }, threshold))
-}
-
-/// Five significant digits, in plain notation for moderate magnitudes and scientific otherwise; no `-0`.
-pub fn g5(x: f64) -> String {
-    if x == 0.0 {
-        return "0".into();
-    }
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    let e = x.abs().log10().floor();
-    if (-3.0..6.0).contains(&e) {
-        let decimals = (4.0 - e).max(0.0) as usize;
-        let s = format!("{x:.decimals$}");
-        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
-    } else {
-        format!("{x:.4e}")
-    }
 }
 
 /// A root as `re ± im j` text, with `ω0` and `D` for a complex one (only the member with `im ≥ 0` is called with a
@@ -289,22 +212,6 @@ fn poly_text(c: &[f64], var: &str) -> String {
         };
         (v < 0.0, term)
     }))
-}
-
-/// Terms joined with their signs (`a − b + c`, a leading `−` for a negative first term); `0` when there are none.
-pub fn signed_sum(terms: impl Iterator<Item = (bool, String)>) -> String {
-    let mut s = String::new();
-    for (negative, term) in terms {
-        if s.is_empty() {
-            if negative {
-                s.push('−');
-            }
-        } else {
-            s.push_str(if negative { " − " } else { " + " });
-        }
-        s.push_str(&term);
-    }
-    if s.is_empty() { "0".into() } else { s }
 }
 
 /// `(num) / (den) · e^(−τ s)`.
@@ -335,19 +242,12 @@ fn discrete_text(num: &[f64], den: &[f64]) -> String {
     format!("({}) / ({})", series(num), series(den))
 }
 
-/// `z⁻ⁱ` with superscript digits.
-pub fn z_power(i: usize) -> String {
-    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    let exponent: String = i.to_string().chars().map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize]).collect();
-    format!("z⁻{exponent}")
-}
-
 /// The factorized form `K · Π zeros / (sᵏ Π poles) · e^(−τ s)` as text.
 pub fn factorized_text(f: &Factorized) -> String {
     let first =
-        |t: &symdyn_ident::linear::FirstOrder| format!("(1 {} {} s)", if t.root > 0.0 { "−" } else { "+" }, g5(t.t));
+        |t: &FirstOrder| format!("(1 {} {} s)", if t.root > 0.0 { "−" } else { "+" }, g5(t.t));
     let second =
-        |s: &symdyn_ident::linear::SecondOrder| format!("(1 + 2·{}·{} s + ({} s)²)", g5(s.damping), g5(s.t), g5(s.t));
+        |s: &SecondOrder| format!("(1 + 2·{}·{} s + ({} s)²)", g5(s.damping), g5(s.t), g5(s.t));
     let zeros: Vec<String> =
         f.zero_time_constants.iter().map(first).chain(f.zero_second_order.iter().map(second)).collect();
     let mut poles: Vec<String> = Vec::new();

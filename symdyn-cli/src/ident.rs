@@ -3,7 +3,7 @@
 //! and a plot of measured against simulated output.
 //!
 //! The fit is `100·(1 − ‖y − ŷ‖/‖y − ȳ‖)` for the output `ŷ` simulated from the input alone, from zero initial
-//! conditions, over the whole record.
+//! conditions, over the whole record ([`fit_percent`]).
 
 use std::io::Write;
 use std::ops::RangeInclusive;
@@ -13,14 +13,15 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use nalgebra::Complex;
 use serde::Serialize;
-use symdyn_ident::arx::gls::GlsOptions;
-use symdyn_ident::arx::iv::{Instruments, IvOptions};
-use symdyn_ident::arx::{ArxModel, Series};
+use symdyn_ident::joint::arx::gls::GlsOptions;
+use symdyn_ident::joint::arx::iv::{Instruments, IvOptions};
+use symdyn_ident::joint::arx::{ArxModel, Series};
 use symdyn_ident::data::Table;
-use symdyn_ident::linear::{poles, zeros};
-use symdyn_ident::structure::{Method, SelectOptions, StructureTable, select};
+use symdyn_ident::joint::linear::{poles, zeros};
+use symdyn_ident::joint::structure::{Method, SelectOptions, StructureTable, fit_percent, select};
 
-use crate::d2c::{Continuous, ContinuousJson, continuous_of, g5, parse_period, parse_rate, z_power};
+use crate::d2c::{Continuous, ContinuousJson, continuous_of, parse_period, parse_rate};
+use crate::format::{g5, signed_sum, z_power};
 use crate::plot::{self, Panel};
 
 /// Which estimation methods to run.
@@ -253,7 +254,7 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
 /// Reads one data file: the columns, the time check, the series check.
 fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>) -> Result<Data> {
     let table = Table::read(path)?;
-    let series = table.series(&args.input, &args.output, reference, args.ts)?;
+    let series = Series::from_table(&table, &args.input, &args.output, reference, args.ts)?;
     let time = match &args.time {
         Some(col) => {
             let step = table.uniform_step(col)?;
@@ -384,12 +385,7 @@ fn write_model(table: &StructureTable, names: &[String], model: &ArxModel, out: 
 /// recommended one, with the options that keep it — the recommendation weighs residual tests and FPE, which coloured
 /// or nonlinear real data (friction, quantization) can defeat.
 fn best_fit_hint(table: &StructureTable, fit: f64, args: &IdentArgs) -> Option<String> {
-    let (row, best) = table
-        .rows
-        .iter()
-        .filter_map(|r| r.metrics.as_ref().map(|m| (r, m.fit_percent)))
-        .filter(|(_, f)| f.is_finite())
-        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let (row, best) = table.best_fit_row()?;
     if !(best > fit + 5.0 || (!fit.is_finite() && best.is_finite())) {
         return None;
     }
@@ -420,30 +416,11 @@ fn z_root(z: Complex<f64>) -> String {
 
 /// `c₀ + c₁ z⁻¹ + …` for coefficients starting at the power `z^-first`.
 fn z_poly(c: &[f64], first: usize) -> String {
-    crate::d2c::signed_sum(c.iter().enumerate().map(|(i, &v)| {
+    signed_sum(c.iter().enumerate().map(|(i, &v)| {
         let power = first + i;
         let magnitude = format!("{:.8}", v.abs());
         (v < 0.0, if power == 0 { magnitude } else { format!("{magnitude} {}", z_power(power)) })
     }))
-}
-
-/// `100·(1 − ‖y − ŷ‖/‖y − ȳ‖)`; `-inf` when the simulation is not finite, NaN for a constant `y`.
-pub fn fit_percent(y: &[f64], y_hat: &[f64]) -> f64 {
-    let n = y.len().min(y_hat.len());
-    if n == 0 {
-        return f64::NAN;
-    }
-    let mean = y[..n].iter().sum::<f64>() / n as f64;
-    let spread = y[..n].iter().map(|v| (v - mean).powi(2)).sum::<f64>().sqrt();
-    let error = y[..n].iter().zip(y_hat).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
-    let fit = 100.0 * (1.0 - error / spread);
-    if fit.is_finite() {
-        fit
-    } else if error.is_finite() {
-        f64::NAN
-    } else {
-        f64::NEG_INFINITY
-    }
 }
 
 /// The file name of `path` for titles.
@@ -473,7 +450,7 @@ pub fn parse_range(flag: &str, text: &str) -> Result<RangeInclusive<usize>> {
 
 #[cfg(test)]
 mod tests {
-    use super::{fit_percent, parse_range};
+    use super::parse_range;
 
     #[test]
     fn ranges_are_inclusive() {
@@ -484,13 +461,5 @@ mod tests {
         assert!(e.contains("empty") && e.contains("1..8"), "{e}");
         let e = parse_range("--orders", "1..x").expect_err("not a number").to_string();
         assert!(e.contains("`x` is not a whole number"), "{e}");
-    }
-
-    #[test]
-    fn fit_is_100_for_a_perfect_simulation() {
-        let y = [1.0, 2.0, 3.0, 2.0];
-        assert!((fit_percent(&y, &y) - 100.0).abs() < 1e-12);
-        assert!((fit_percent(&y, &[2.0; 4])).abs() < 1e-12);
-        assert_eq!(fit_percent(&y, &[f64::INFINITY; 4]), f64::NEG_INFINITY);
     }
 }

@@ -14,12 +14,11 @@ use serde::Serialize;
 use symdyn_ident::idim::payload::PAYLOAD_PARAMETERS;
 use symdyn_ident::idim::{
     Columns, ConsistencyOptions, CutoffReason, CutoffRule, Estimate, EstimateOptions, FrictionTerms, IdentifyOptions,
-    PayloadOptions, Preprocess, Preprocessing, Record, Validation, Velocities, Weighting, check_consistency, identify,
-    identify_payload, validate,
+    PayloadOptions, Preprocess, Preprocessing, Record, Validation, Velocities, Weighting, identify, identify_payload,
 };
 use symdyn_model::RobotModel;
 
-use crate::d2c::g5;
+use crate::format::g5;
 use crate::models::{self, ModelVisitor};
 use crate::plot::{Chart, Line};
 
@@ -400,11 +399,15 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
         return write_errors(out, model.joint_names().as_slice(), e, &id.fit, id.validation.as_ref());
     }
 
-    let options = IdentifyOptions { preprocess, friction, estimate: estimate_options, estimation_fraction: fraction };
+    let options = IdentifyOptions {
+        preprocess,
+        friction,
+        estimate: estimate_options,
+        estimation_fraction: fraction,
+        consistency: Some(ConsistencyOptions::default()),
+    };
     let id = identify(model, &data, validation.as_ref(), &options)
         .with_context(|| format!("{}: cannot identify {}", args.data.display(), model.name()))?;
-    let consistency = check_consistency(model, &id.layout, &id.estimate, &ConsistencyOptions::default())
-        .with_context(|| format!("{}: the consistency check failed", model.name()))?;
     if !args.json {
         eprintln!("done in {:.2} s", started.elapsed().as_secs_f64());
     }
@@ -465,6 +468,8 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     )?;
     write_errors(out, model.joint_names().as_slice(), e, &id.fit, id.validation.as_ref())?;
     writeln!(out)?;
+    let Some(report) = &id.consistency else { return Ok(()) };
+    let consistency = &report.check;
     if consistency.consistent {
         writeln!(
             out,
@@ -496,15 +501,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
         if consistency.moved.len() > 15 {
             writeln!(out, "  … and {} more", consistency.moved.len() - 15)?;
         }
-        if let Some(v) = &id.validation {
-            let record = match &validation {
-                Some(r) => r.clone(),
-                None => data.split(fraction.unwrap_or(0.8))?.1,
-            };
-            // The cutoff chosen for the estimation applies to the validation data as well.
-            let same = options.preprocess.with_cutoff(&id.preprocessing.cutoff_choice);
-            let prepared = symdyn_ident::idim::prepare::<N>(&record, &same)?.every_sample();
-            let c = validate(model, &id.layout, &consistency.corrected, &prepared);
+        if let (Some(v), Some(c)) = (&id.validation, &report.validation) {
             writeln!(
                 out,
                 "  validation relative error with the consistent estimate: {} % (least squares: {} %)",

@@ -4,6 +4,7 @@ mod args;
 mod converge;
 mod d2c;
 mod eval;
+mod format;
 mod generate;
 mod graph;
 mod ident;

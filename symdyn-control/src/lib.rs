@@ -45,7 +45,7 @@ pub mod strategy;
 pub use computed_torque::ComputedTorque;
 pub use error::ControlError;
 pub use pd_gravity::PdGravity;
-pub use pid::{Pid, PidGains};
+pub use pid::{Discretization, Pid, PidGains, PidLoop, PidTransferFunction};
 pub use slotine_li::{
     AdaptiveState, CompositeAdaptation, CompositeGain, ContinuousTime, LeastSquaresGain, SlotineLi, SlotineLiGains,
     balanced_gamma_inverse, lyapunov, nonnegative_physical_bounds,

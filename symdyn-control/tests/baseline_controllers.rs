@@ -1,5 +1,6 @@
 //! Computed torque, PD + gravity and decentralized PID(F) on the SCARA with exact parameters (joint-space RK4 plant),
-//! and the PID's filtered derivative and anti-windup on their own.
+//! and the PID's filtered derivative, anti-windup and discrete forms (against their transfer functions and the
+//! continuous step response) on their own.
 
 // Checks index several arrays in lockstep.
 #![allow(clippy::needless_range_loop)]
@@ -8,9 +9,10 @@ mod common;
 
 use common::{run, scara_fourier};
 use generated::Scara;
+use rand::{Rng, SeedableRng};
 use symdyn_control::{
-    ComputedTorque, ControlError, Controller, Measurement, PdGravity, Phase, Pid, PidGains, Reference, RobotModel,
-    Trajectory,
+    ComputedTorque, ControlError, Controller, Measurement, PdGravity, Phase, Pid, PidGains, PidLoop, PidTransferFunction,
+    Reference, RobotModel, Trajectory,
 };
 
 #[test]
@@ -127,4 +129,61 @@ fn bad_pid_and_model_gains_are_errors() {
     assert!(matches!(&err, ControlError::BadJointGain { gain: "kp", joint, .. } if joint == "q3"), "got {err}");
     let err = PdGravity::new(Scara, truth, [1.0; 4], [1.0, -2.0, 1.0, 1.0]).expect_err("negative kd");
     assert!(matches!(&err, ControlError::BadJointGain { gain: "kd", joint, .. } if joint == "q2"), "got {err}");
+}
+
+/// `u(k) = −den₁ u(k−1) − den₂ u(k−2) + num₀ e(k) + num₁ e(k−1) + num₂ e(k−2)` from rest.
+fn difference_equation(tf: &PidTransferFunction, errors: &[f64]) -> Vec<f64> {
+    let (mut e, mut u) = ([0.0; 2], [0.0; 2]);
+    errors
+        .iter()
+        .map(|&error| {
+            let out = -tf.den[1] * u[0] - tf.den[2] * u[1] + tf.num[0] * error + tf.num[1] * e[0] + tf.num[2] * e[1];
+            (e, u) = ([error, e[0]], [out, u[0]]);
+            out
+        })
+        .collect()
+}
+
+#[test]
+fn pid_loops_are_their_transfer_functions() {
+    let dt = 0.001;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    // Starting at 0, so that the backward-Euler loop's first step (e₋₁ = e₀) is the transfer function's too.
+    let errors: Vec<f64> = std::iter::once(0.0).chain((1..300).map(|_| rng.random_range(-1.0..1.0))).collect();
+    let velocities: Vec<f64> = (0..300).map(|_| rng.random_range(-2.0..2.0)).collect();
+    for gains in [
+        PidGains::step_equivalent(40.0, 300.0, 0.8, 0.004, 0.05),
+        // A lag: what a series-form PIDF with its derivative zero above the filter pole becomes.
+        PidGains::step_equivalent(40.0, 300.0, -0.05, 0.004, 0.0),
+        PidGains { velocity_feedforward: -0.3, ..PidGains::pid(40.0, 300.0, 0.8) },
+    ] {
+        let mut pid = PidLoop::new(gains).expect("valid gains");
+        let want = difference_equation(&gains.transfer_function(dt), &errors);
+        for k in 0..errors.len() {
+            let got = pid.step(dt, errors[k], velocities[k]);
+            let want = want[k] + gains.velocity_feedforward * velocities[k];
+            assert!((got - want).abs() <= 1e-9 * (1.0 + want.abs()), "{:?}, sample {k}: {got} vs {want}", gains);
+        }
+    }
+}
+
+#[test]
+fn the_step_equivalent_loop_keeps_the_continuous_step_response() {
+    // K_P + K_I t + (K_D/T_f) e^{−t/T_f} at t = k dt: the step response of K_P + K_I/s + K_D s/(1 + T_f s).
+    let (kp, ki, kd, tf, dt) = (40.0, 300.0, 0.8, 0.004, 0.001);
+    let mut pid = Pid::new([PidGains::step_equivalent(kp, ki, kd, tf, 0.0)]).expect("valid gains");
+    let (m, r) =
+        (Measurement { q: [0.0], qd: [0.0] }, Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill });
+    for k in 0..40 {
+        let t = k as f64 * dt;
+        let got = pid.step(t, dt, &m, &r)[0];
+        let want = kp + ki * t + kd / tf * (-t / tf).exp();
+        assert!((got - want).abs() <= 1e-9 * want.abs(), "sample {k}: {got} vs {want}");
+    }
+    // The backward-Euler loop starts without the kick.
+    let mut euler = Pid::new([PidGains { derivative_time_constant: tf, ..PidGains::pid(kp, ki, kd) }]).expect("valid");
+    assert_eq!(euler.step(0.0, dt, &m, &r), [kp]);
+    let err = Pid::new([PidGains::step_equivalent(kp, ki, kd, 0.0, 0.0)]).expect_err("no filter");
+    assert!(matches!(&err, ControlError::BadJointGain { gain: "derivative_time_constant", .. }), "got {err}");
+    assert!(Pid::new([PidGains::step_equivalent(kp, ki, 0.0, 0.0, 0.0)]).is_ok(), "no derivative, no filter needed");
 }

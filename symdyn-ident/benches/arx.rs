@@ -4,9 +4,9 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use symdyn_ident::arx::gls::{self, GlsOptions};
-use symdyn_ident::arx::iv::{self, IvOptions};
-use symdyn_ident::arx::{Series, ls};
+use symdyn_ident::joint::arx::gls::{self, GlsOptions};
+use symdyn_ident::joint::arx::iv::{self, IvOptions};
+use symdyn_ident::joint::arx::{Series, ls};
 
 /// Samples per data set.
 const SAMPLES: usize = 25_000;

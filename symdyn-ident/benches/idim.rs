@@ -33,7 +33,8 @@ fn panda_record() -> Record {
 fn bench(c: &mut Criterion) {
     let record = panda_record();
     assert_eq!(record.len(), 20_000);
-    let options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+    // The estimation alone: the consistency check's iterations depend on the estimate, not on the record's length.
+    let options = IdentifyOptions { estimation_fraction: None, consistency: None, ..IdentifyOptions::default() };
     let mut group = c.benchmark_group("idim");
     group.sample_size(10);
     group.bench_function("identify_panda_20000", |b| {

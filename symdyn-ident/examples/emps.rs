@@ -49,12 +49,12 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use symdyn_ident::arx::gls::GlsOptions;
-use symdyn_ident::arx::iv::{Instruments, IvOptions};
-use symdyn_ident::arx::{ArxModel, Series};
+use symdyn_ident::joint::arx::gls::GlsOptions;
+use symdyn_ident::joint::arx::iv::{Instruments, IvOptions};
+use symdyn_ident::joint::arx::{ArxModel, Series};
 use symdyn_ident::data::Table;
-use symdyn_ident::linear::{self, d2c};
-use symdyn_ident::structure::{Method, SelectOptions, select};
+use symdyn_ident::joint::linear::{self, d2c};
+use symdyn_ident::joint::structure::{Method, SelectOptions, select};
 
 /// Motor force per volt of the EMPS (`../shared/data/README.md`), to read the model physically.
 const GTAU: f64 = 35.15065188;

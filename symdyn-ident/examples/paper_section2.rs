@@ -27,10 +27,10 @@ use rand_chacha::ChaCha8Rng;
 use section2::{
     EQ10, INTEGRATOR_RATE, KD, KP, N, NOISE_POLE, SIGMA_E, closed_loop, closed_loop_poles, eq9, work_cycle,
 };
-use symdyn_ident::arx::gls::{self, GlsOptions};
-use symdyn_ident::arx::iv::{self, Instruments, IvOptions};
-use symdyn_ident::arx::{ArxModel, Estimate, IdentError, Series, ls};
-use symdyn_ident::linear::{self, d2c};
+use symdyn_ident::joint::arx::gls::{self, GlsOptions};
+use symdyn_ident::joint::arx::iv::{self, Instruments, IvOptions};
+use symdyn_ident::joint::arx::{ArxModel, Estimate, IdentError, Series, ls};
+use symdyn_ident::joint::linear::{self, d2c};
 
 /// The default of `--seed`: the seed of `tests/paper_section2.rs`.
 const DEFAULT_SEED: u64 = 1993;

@@ -1,8 +1,8 @@
 //! Measured data from CSV files: named columns, a header row, an optional time column whose spacing must be uniform.
+//! Both topics read their data through it: a joint's signals ([`crate::joint::arx::Series::from_table`]) and a
+//! robot's motion and torques ([`crate::idim::Record::from_table`]).
 
 use std::path::Path;
-
-use crate::arx::Series;
 
 /// What is wrong with a data file, naming the file, the column and the row.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -152,19 +152,6 @@ impl Table {
             });
         }
         Ok(median)
-    }
-
-    /// The [`Series`] of an input, an output and optionally a reference column, sampled every `ts` seconds.
-    pub fn series(&self, input: &str, output: &str, reference: Option<&str>, ts: f64) -> Result<Series, DataError> {
-        Ok(Series {
-            input: self.column(input)?.to_vec(),
-            output: self.column(output)?.to_vec(),
-            reference: match reference {
-                Some(r) => Some(self.column(r)?.to_vec()),
-                None => None,
-            },
-            ts,
-        })
     }
 }
 

@@ -8,9 +8,9 @@
 use nalgebra::DMatrix;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use symdyn_ident::arx::gls::{self, GlsOptions};
-use symdyn_ident::arx::iv::{self, Instruments, IvOptions};
-use symdyn_ident::arx::{Estimate, IdentError, Series, ls};
+use symdyn_ident::joint::arx::gls::{self, GlsOptions};
+use symdyn_ident::joint::arx::iv::{self, Instruments, IvOptions};
+use symdyn_ident::joint::arx::{Estimate, IdentError, Series, ls};
 
 /// Samples per data set.
 const N: usize = 4000;

@@ -1,13 +1,14 @@
 //! Physical consistency: a consistent estimate is recognized (some completion to standard parameters is
 //! realizable), an inconsistent one is detected and corrected, and the correction is checked independently
-//! (its standard parameters reproduce it and have positive definite pseudo-inertias).
+//! (its standard parameters reproduce it and have positive definite pseudo-inertias); the identification carries
+//! the check and the consistent estimate's validation, computed again here on their own.
 
 use generated::{Emps, Puma5603Dof};
 use nalgebra::{DVector, SymmetricEigen};
 use symdyn_ident::idim::consistency::{Violation, base_map, pseudo_inertia};
 use symdyn_ident::idim::{
-    ConsistencyOptions, ExcitationOptions, FrictionTerms, IdentifyOptions, Layout, check_consistency,
-    design_excitation, identify, simulate,
+    ConsistencyOptions, ExcitationOptions, FrictionTerms, IdentifyOptions, Layout, Record, check_consistency,
+    design_excitation, identify, prepare, simulate, validate,
 };
 use symdyn_model::RobotModel;
 
@@ -116,4 +117,58 @@ fn a_negative_mass_is_named_and_raised_to_the_floor() {
     let floor = 1e-4 * 95.0;
     assert!((m - floor).abs() < 1e-3 * floor + 1e-9, "M1 raised to the floor {floor}: got {m}");
     assert_eq!(c.moved[0].name, "M1", "M1 moves most: {:?}", c.moved);
+}
+
+#[test]
+fn the_identification_carries_the_consistency_check_and_the_consistent_estimates_validation() {
+    let model = Emps;
+    let layout = Layout::new(&model, &FrictionTerms::default());
+    let rate = 1000.0;
+    let time: Vec<f64> = (0..4000).map(|k| k as f64 / rate).collect();
+    let truth = [-5.0, 200.0, 20.0, -3.0];
+    let mut q = Vec::new();
+    let mut tau = Vec::new();
+    for &t in &time {
+        let w = 2.0 * std::f64::consts::PI;
+        let (x, v, a) = (0.1 * (w * t).sin(), 0.1 * w * (w * t).cos(), -0.1 * w * w * (w * t).sin());
+        q.push([x]);
+        tau.push(layout.torque(&model, &[x], &[v], &[a], &truth));
+    }
+    let record = Record::from_samples("negative mass", &time, &q, None, &tau).expect("valid");
+    let options = IdentifyOptions::default();
+    let id = identify(&model, &record, None, &options).expect("identified");
+    let report = id.consistency.as_ref().expect("checked by default");
+    // The same check made on its own.
+    let check = check_consistency(&model, &id.layout, &id.estimate, &ConsistencyOptions::default()).expect("checked");
+    assert_eq!(report.check, check);
+    assert!(!check.consistent);
+    // The consistent estimate's torques on the held-out end, preprocessed on its own with the estimation's cutoff.
+    let held_out = record.split(0.8).expect("split").1;
+    let same = options.preprocess.with_cutoff(&id.preprocessing.cutoff_choice);
+    let prepared = prepare::<1>(&held_out, &same).expect("prepared").every_sample();
+    let want = validate(&model, &id.layout, &check.corrected, &prepared);
+    let got = report.validation.as_ref().expect("a held-out part and an inconsistent estimate");
+    assert_eq!(got.time, want.time);
+    let (g, w) = (got.relative_error_percent, want.relative_error_percent);
+    assert!((g - w).abs() <= 1e-9 * w.abs().max(1.0), "consistent estimate's validation error {g} %, want {w} %");
+    let least_squares = id.validation.as_ref().expect("held out").relative_error_percent;
+    assert!(g > least_squares, "the consistent estimate predicts worse ({g} %) than least squares ({least_squares} %)");
+
+    // A consistent estimate has no second validation; the check can be left out.
+    let truth = [95.0, 200.0, 20.0, -3.0];
+    let tau: Vec<[f64; 1]> = time
+        .iter()
+        .zip(&q)
+        .map(|(&t, x)| {
+            let w = 2.0 * std::f64::consts::PI;
+            let (v, a) = (0.1 * w * (w * t).cos(), -0.1 * w * w * (w * t).sin());
+            layout.torque(&model, x, &[v], &[a], &truth)
+        })
+        .collect();
+    let record = Record::from_samples("positive mass", &time, &q, None, &tau).expect("valid");
+    let id = identify(&model, &record, None, &options).expect("identified");
+    let report = id.consistency.as_ref().expect("checked by default");
+    assert!(report.check.consistent && report.validation.is_none(), "{:?}", report.check.violations);
+    let unchecked = IdentifyOptions { consistency: None, ..IdentifyOptions::default() };
+    assert!(identify(&model, &record, None, &unchecked).expect("identified").consistency.is_none());
 }

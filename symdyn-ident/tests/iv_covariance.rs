@@ -18,8 +18,8 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use section2::{N, closed_loop, gaussian, work_cycle};
-use symdyn_ident::arx::iv::{self, Instruments, IvOptions};
-use symdyn_ident::arx::{Estimate, Series, ls};
+use symdyn_ident::joint::arx::iv::{self, Instruments, IvOptions};
+use symdyn_ident::joint::arx::{Estimate, Series, ls};
 
 /// Realizations per test.
 const REALIZATIONS: u64 = 200;

@@ -1,9 +1,9 @@
-//! Tests of `symdyn_ident::linear`: polynomial roots, poles and zeros, the paper's pole correction, the
+//! Tests of `symdyn_ident::joint::linear`: polynomial roots, poles and zeros, the paper's pole correction, the
 //! zero-order-hold conversions both ways, and the paper's eq. 9 → eq. 10 (Lantos 1993, section 2).
 
 use nalgebra::Complex;
-use symdyn_ident::arx::{ArxModel, IdentError};
-use symdyn_ident::linear::{
+use symdyn_ident::joint::arx::{ArxModel, IdentError};
+use symdyn_ident::joint::linear::{
     ContinuousModel, CorrectionKind, c2d, d2c, is_stable, poles, poly_from_roots, polyval, roots, stabilize, zeros,
 };
 
@@ -145,7 +145,7 @@ fn stabilize_pulls_a_drifted_integrator_inside_and_reflects_a_negative_pole() {
     }
     // The static gain of the factors other than the integrator-like one is kept: B(1)/Q(1) with A = (z − p₀) Q.
     let other_gain = |m: &ArxModel, p0: f64| {
-        let (den, num) = symdyn_ident::linear::polynomials(m);
+        let (den, num) = symdyn_ident::joint::linear::polynomials(m);
         let q1 = polyval(&den, c(1.0, 0.0)).re / (1.0 - p0);
         num.iter().sum::<f64>() / q1
     };
@@ -161,7 +161,7 @@ fn stabilize_pulls_a_drifted_integrator_inside_and_reflects_a_negative_pole() {
 fn stabilize_reflects_a_pair_keeps_stable_models_and_clamps_the_margin() {
     let m = model_from_poles(&[c(0.9, 0.6), c(0.5, 0.0)], &[0.1, 0.02, 0.01], 0);
     let g1 = |m: &ArxModel| {
-        let (den, num) = symdyn_ident::linear::polynomials(m);
+        let (den, num) = symdyn_ident::joint::linear::polynomials(m);
         num.iter().sum::<f64>() / polyval(&den, c(1.0, 0.0)).re
     };
     let (s, k) = stabilize(&m, 0.01);

@@ -36,10 +36,10 @@ use nalgebra::Complex;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use section2::{EQ10, INTEGRATOR_RATE, N, NOISE_POLE, closed_loop, closed_loop_poles, eq9, work_cycle};
-use symdyn_ident::arx::gls::{self, GlsOptions};
-use symdyn_ident::arx::iv::{self, Instruments, IvOptions};
-use symdyn_ident::arx::{ArxModel, Estimate, Series, ls};
-use symdyn_ident::linear::d2c;
+use symdyn_ident::joint::arx::gls::{self, GlsOptions};
+use symdyn_ident::joint::arx::iv::{self, Instruments, IvOptions};
+use symdyn_ident::joint::arx::{ArxModel, Estimate, Series, ls};
+use symdyn_ident::joint::linear::d2c;
 
 /// Seed of the run.
 const SEED: u64 = 1993;

@@ -4,11 +4,12 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use symdyn_ident::arx::gls::GlsOptions;
-use symdyn_ident::arx::{ArxModel, IdentError, Series};
-use symdyn_ident::linear::{self, ContinuousModel};
-use symdyn_ident::pidf::{self, PidfSpec};
-use symdyn_ident::structure::{self, Method, Row, SelectOptions, StructureTable};
+use symdyn_ident::joint::arx::gls::GlsOptions;
+use symdyn_ident::joint::arx::{ArxModel, IdentError, Series};
+use symdyn_ident::joint::linear::{self, ContinuousModel};
+use symdyn_ident::joint::pidf::{self, PidfSpec};
+use symdyn_ident::joint::structure::{self, Method, Row, SelectOptions, StructureTable};
+use symdyn_control::{Controller, Measurement, Phase, Pid, PidGains, PidLoop, PidTransferFunction, Reference};
 
 const TS: f64 = 1e-3;
 
@@ -173,7 +174,7 @@ fn zoh_integrator_lag(k: f64, t: f64, ts: f64) -> ArxModel {
 }
 
 /// The closed-loop characteristic polynomial in `z⁻¹` (to verify the poles the check reports).
-fn characteristic(plant: &ArxModel, c: &pidf::DiscretePidf) -> Vec<f64> {
+fn characteristic(plant: &ArxModel, c: &PidTransferFunction) -> Vec<f64> {
     let a: Vec<f64> = std::iter::once(1.0).chain(plant.a.iter().copied()).collect();
     let b: Vec<f64> = std::iter::repeat_n(0.0, plant.delay + 1).chain(plant.b.iter().copied()).collect();
     let mut out = vec![0.0; a.len().max(b.len()) + 2];
@@ -202,7 +203,7 @@ fn check_design(plant: &ArxModel, c: &pidf::Pidf, pm_tolerance: f64) -> pidf::Ch
     let report = pidf::check(plant, c).unwrap();
     println!("{report:#?}");
     assert!(report.stable && report.max_pole_magnitude < 1.0, "{:?}", report.poles);
-    let poly = characteristic(plant, &c.discrete);
+    let poly = characteristic(plant, &c.transfer_function());
     let scale = poly.iter().map(|v| v.abs()).fold(0.0, f64::max);
     assert_eq!(report.poles.len(), poly.len() - 1);
     for (re, im) in &report.poles {
@@ -216,7 +217,7 @@ fn check_design(plant: &ArxModel, c: &pidf::Pidf, pm_tolerance: f64) -> pidf::Ch
     // The ramp error tends to 1/(K_I G(1)): zero for a plant with an exact integrator (two integrators in the
     // loop), a small constant when the plant's integrator is a slow pole.
     let g1 = plant.b.iter().sum::<f64>() / (1.0 + plant.a.iter().sum::<f64>());
-    let expected = if g1.is_finite() { 1.0 / (c.ki * g1) } else { 0.0 };
+    let expected = if g1.is_finite() { 1.0 / (c.gains.ki * g1) } else { 0.0 };
     for ramp in std::iter::once(&report.ramp).chain(report.ramp_with_feedforward.as_ref()) {
         let error = ramp.final_error - expected;
         assert!(error.abs() < 1e-4 * report.ramp.max_error + 0.02 * expected.abs(), "{ramp:?}, expected {expected}");
@@ -231,8 +232,8 @@ fn pidf_on_integrator_plus_lag() {
     let discrete = zoh_integrator_lag(k, t, TS);
     let c = pidf::design(&plant, &PidfSpec::new(TS)).unwrap();
     println!("{c:#?}");
-    assert!((c.feedforward.unwrap() - 1.0 / k).abs() < 1e-12);
-    assert!(c.derivative_zero.is_some() && c.tf >= TS);
+    assert!((c.gains.velocity_feedforward - 1.0 / k).abs() < 1e-12);
+    assert!(c.derivative_zero.is_some() && c.gains.derivative_time_constant >= TS);
     // The design's own discrete margins (plant from linear::c2d) are those of the hand-made ZOH plant.
     let design_pm = c.discrete_margins.as_ref().unwrap().phase_margin_deg.unwrap();
     assert!((design_pm - 60.0).abs() < 0.5, "{design_pm}");
@@ -260,21 +261,117 @@ fn pidf_on_integrator_plus_lag() {
 fn pidf_discrete_form_is_step_equivalent() {
     let plant = ContinuousModel { num: vec![10.0], den: vec![0.02, 1.0, 0.0], dead_time: 0.0 };
     let c = pidf::design(&plant, &PidfSpec::new(TS)).unwrap();
-    assert!(c.tf > 0.0);
+    let PidGains { kp, ki, kd, derivative_time_constant: tf, .. } = c.gains;
+    assert!(tf > 0.0);
     // The controller's response to a unit step of the error, sampled, is the continuous step response
     // K_P + K_I t + (K_D/T_f) e^{−t/T_f} at t = k T_s.
-    let mut state = c.state();
+    let mut state = PidLoop::new(c.gains).unwrap();
     for step in 0..50 {
-        let u = state.update(1.0, 0.0);
+        let u = state.step(TS, 1.0, 0.0);
         let time = step as f64 * TS;
-        let exact = c.kp + c.ki * time + c.kd / c.tf * (-time / c.tf).exp();
+        let exact = kp + ki * time + kd / tf * (-time / tf).exp();
         assert!((u - exact).abs() < 1e-9 * exact.abs().max(1.0), "sample {step}: {u} vs {exact}");
     }
     // The parallel form equals the series form.
     for w in [1.0, 30.0, 300.0, 3000.0] {
         let s = nalgebra::Complex::new(0.0, w);
-        let parallel = c.kp + c.ki / s + c.kd * s / (1.0 + c.tf * s);
+        let parallel = kp + ki / s + kd * s / (1.0 + tf * s);
         assert!((parallel - c.response(w)).norm() < 1e-9 * parallel.norm());
+    }
+}
+
+/// The step-equivalent `C(z)` worked out from the series form `k (1 + s/ω_i)(1 + s/ω_d) / (s (1 + s/ω_f))`:
+/// `(q₀ + q₁ z⁻¹ + q₂ z⁻²) / (1 − (1 + p) z⁻¹ + p z⁻²)` as `([q₀, q₁, q₂], p)`.
+fn step_equivalent_by_hand(c: &pidf::Pidf, ts: f64) -> ([f64; 3], f64) {
+    let (k, wi, wf) = (c.gain, c.integral_zero, c.filter_pole);
+    let inv_wd = c.derivative_zero.map_or(0.0, |wd| 1.0 / wd);
+    let tf = 1.0 / wf;
+    // Partial fractions: K_I = k, K_P = k (1/ω_i + 1/ω_d − T_f), K_D = k/(ω_i ω_d) − K_P T_f.
+    let kp = k * (1.0 / wi + inv_wd - tf);
+    let kd = k * inv_wd / wi - kp * tf;
+    // Step response K_P + k t + (K_D/T_f) e^{−t/T_f} sampled and differenced: C(z) = (1 − z⁻¹) Z{h}.
+    let p = (-ts / tf).exp();
+    let g = kd / tf;
+    ([kp + g, k * ts - (1.0 + p) * kp - 2.0 * g, p * kp - p * k * ts + g], p)
+}
+
+/// The plant `plant` in closed loop from rest, the controller's output at sample `k` from `control(k, r(k) − y(k))`.
+fn closed_loop(plant: &ArxModel, samples: usize, mut control: impl FnMut(usize, f64) -> f64, r: impl Fn(usize) -> f64)
+-> Vec<f64> {
+    let (mut y, mut u) = (vec![0.0; samples], vec![0.0; samples]);
+    for k in 0..samples {
+        let mut v = 0.0;
+        for (i, ai) in plant.a.iter().enumerate() {
+            if k > i {
+                v -= ai * y[k - i - 1];
+            }
+        }
+        for (i, bi) in plant.b.iter().enumerate() {
+            if k >= plant.delay + i + 1 {
+                v += bi * u[k - plant.delay - i - 1];
+            }
+        }
+        y[k] = v;
+        u[k] = control(k, r(k) - y[k]);
+    }
+    y
+}
+
+#[test]
+fn the_designed_pidf_runs_as_the_control_crates_loop() {
+    let eq9 = ArxModel {
+        a: vec![-0.828761, -0.281923, -0.481865, 0.592652],
+        b: vec![-0.007195, 0.005618, 0.004719, 0.008259],
+        delay: 0,
+        ts: TS,
+    };
+    let c = pidf::design(&linear::d2c(&eq9).unwrap(), &PidfSpec::new(TS)).unwrap();
+    let (q, p) = step_equivalent_by_hand(&c, TS);
+    let tf = c.transfer_function();
+    for i in 0..3 {
+        assert!((tf.num[i] - q[i]).abs() <= 1e-9 * q[0].abs(), "q{i}: {} vs {}", tf.num[i], q[i]);
+    }
+    assert!((tf.den[1] + 1.0 + p).abs() < 1e-12 && (tf.den[2] - p).abs() < 1e-12, "{:?} vs p = {p}", tf.den);
+    let f = c.gains.velocity_feedforward;
+    assert!(f > 0.0);
+
+    // The difference equation u(k) = (1 + p) u(k−1) − p u(k−2) + q₀ e(k) + q₁ e(k−1) + q₂ e(k−2) + F v_d.
+    let by_hand = |velocity: f64| {
+        let (mut e_past, mut u_past) = ([0.0; 2], [0.0; 2]);
+        move |_k: usize, e: f64| {
+            let u = (1.0 + p) * u_past[0] - p * u_past[1] + q[0] * e + q[1] * e_past[0] + q[2] * e_past[1];
+            (e_past, u_past) = ([e, e_past[0]], [u, u_past[0]]);
+            u + f * velocity
+        }
+    };
+    // The control crate's controller, as a user runs it.
+    let pid = |velocity: f64| {
+        let mut pid = Pid::new([c.gains]).unwrap();
+        move |k: usize, e: f64| {
+            let measured = Measurement { q: [0.0], qd: [0.0] };
+            let desired = Reference { q: [e], qd: [velocity], qdd: [0.0], phase: Phase::Acceleration };
+            pid.step(k as f64 * TS, TS, &measured, &desired)[0]
+        }
+    };
+    let report = pidf::check(&eq9, &c).unwrap();
+    let n = report.samples;
+    for (velocity, reference) in [(0.0, &(|_| 1.0) as &dyn Fn(usize) -> f64), (1.0, &|k| k as f64 * TS)] {
+        let got = closed_loop(&eq9, n, pid(velocity), reference);
+        let want = closed_loop(&eq9, n, by_hand(velocity), reference);
+        let scale = want.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        for k in 0..n {
+            assert!((got[k] - want[k]).abs() <= 1e-9 * scale, "v_d = {velocity}, sample {k}: {} vs {}", got[k], want[k]);
+        }
+        if velocity == 0.0 {
+            // The check reports the step response of this very loop.
+            let peak = want.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v));
+            let overshoot = ((peak - 1.0) * 100.0).max(0.0);
+            assert!((report.step.overshoot_percent - overshoot).abs() < 1e-6, "{:?} vs {overshoot}", report.step);
+        } else {
+            let end = (n - 1) as f64 * TS - want[n - 1];
+            let ramp = report.ramp_with_feedforward.as_ref().unwrap();
+            assert!((ramp.final_error - end).abs() < 1e-9 * scale, "{ramp:?} vs {end}");
+        }
     }
 }
 
@@ -291,7 +388,7 @@ fn pidf_for_the_papers_plant() {
     let c = pidf::design(&plant, &PidfSpec::new(TS)).unwrap();
     println!("{c:#?}");
     // F from the slow pole treated as the integrator: 1/K with K ≈ 24.37.
-    let f = c.feedforward.unwrap();
+    let f = c.gains.velocity_feedforward;
     assert!((1.0 / f - 24.37).abs() < 0.5, "F = {f}");
     // The identified discrete model itself is the plant of the check.
     let report = check_design(&eq9, &c, 0.5);

@@ -63,14 +63,17 @@
 //!    estimation — preprocessed with the estimation's cutoff and taken at every sample between the edges (a
 //!    decimated figure would depend on which samples the decimation keeps: ±0.7 points on the EMPS validation
 //!    run), with the RMS error per joint and `100 ‖τ − τ̂‖/‖τ‖`.
+//! 8. **Physical consistency** ([`consistency`], on by default: [`IdentifyOptions::consistency`]): whether a
+//!    completion of the estimate to standard parameters has every link's pseudo-inertia positive definite, and
+//!    otherwise the nearest consistent estimate, with its torque error on the same validation samples
+//!    ([`ConsistencyReport`]).
 //!
 //! Real runs: `symdyn identify emps --data data_emps.csv --time-column t_s --q-columns q_meas_m --torque-column
 //! 1=u_V --gain 1=35.15065188` for the EMPS axis, and `symdyn identify panda --data panda.csv` for the Panda log of
 //! Gaz et al. converted by the example `identify_panda_csv`.
 //!
-//! [`consistency`] checks the estimate for physical consistency (a completion to standard parameters with every
-//! link's pseudo-inertia positive definite) and offers the nearest consistent estimate; [`payload`] identifies a
-//! load on the last link of a known robot; [`excitation`] designs Fourier-series excitation trajectories.
+//! [`payload`] identifies a load on the last link of a known robot; [`excitation`] designs Fourier-series
+//! excitation trajectories.
 //!
 //! ```
 //! use generated::Emps;
@@ -103,6 +106,8 @@
 //! [`Record::read_csv`]: crate::idim::Record::read_csv
 //! [`Record::uniform`]: crate::idim::Record::uniform
 //! [`consistency`]: crate::idim::consistency
+//! [`ConsistencyReport`]: crate::idim::ConsistencyReport
+//! [`IdentifyOptions::consistency`]: crate::idim::IdentifyOptions::consistency
 //! [`estimate()`]: crate::idim::estimate()
 //! [`excitation`]: crate::idim::excitation
 //! [`payload`]: crate::idim::payload
@@ -127,7 +132,7 @@ pub use cutoff::{CutoffChoice, CutoffReason, CutoffRule, NoiseShape, VelocitySig
 pub use estimate::{EssentialOptions, Estimate, EstimateOptions, Weighting, estimate};
 pub use excitation::{Excitation, ExcitationOptions, FourierTrajectory, design_excitation};
 pub use payload::{Payload, PayloadIdentification, PayloadOptions, identify_payload};
-pub use pipeline::{Identification, IdentifyOptions, identify, prepare, prepare_both, simulate};
+pub use pipeline::{ConsistencyReport, Identification, IdentifyOptions, identify, prepare, prepare_both, simulate};
 pub use preprocess::{Prepared, Preprocess, Preprocessing, Samples};
 pub use record::{Columns, Record, Uniform, Velocities};
 pub use regressor::{FrictionKind, FrictionTerms, Layout, Observation};

@@ -1,9 +1,11 @@
-//! The whole identification of a record: resampling, preprocessing, the stacked regressor, the estimate, and the
-//! torque prediction on the estimation data and on held-out data.
+//! The whole identification of a record: resampling, preprocessing, the stacked regressor, the estimate, the
+//! torque prediction on the estimation data and on held-out data, and the estimate's physical consistency with the
+//! nearest consistent estimate's torque prediction on the held-out data.
 
 use symdyn_model::RobotModel;
 
 use super::IdimError;
+use super::consistency::{Consistency, ConsistencyOptions, check_consistency};
 use super::estimate::{Estimate, EstimateOptions, estimate};
 use super::preprocess::{Prepared, Preprocess, Preprocessing, Samples};
 use super::record::{Record, Uniform};
@@ -23,6 +25,9 @@ pub struct IdentifyOptions {
     /// validation figure. Default `Some(0.8)` (the last 20 % held out); `None` estimates from the whole run and
     /// reports no validation.
     pub estimation_fraction: Option<f64>,
+    /// The physical-consistency check of the estimate ([`check_consistency`]); default on with its default options,
+    /// `None` skips it.
+    pub consistency: Option<ConsistencyOptions>,
 }
 
 impl Default for IdentifyOptions {
@@ -32,6 +37,7 @@ impl Default for IdentifyOptions {
             friction: FrictionTerms::default(),
             estimate: EstimateOptions::default(),
             estimation_fraction: Some(0.8),
+            consistency: Some(ConsistencyOptions::default()),
         }
     }
 }
@@ -51,6 +57,18 @@ pub struct Identification<const N: usize> {
     pub fit: Validation<N>,
     /// Measured against predicted torques on the validation data (the validation record, or the held-out end of
     /// the run), at every sample between the filter's edges (not decimated).
+    pub validation: Option<Validation<N>>,
+    /// The physical consistency of the estimate, when checked ([`IdentifyOptions::consistency`]).
+    pub consistency: Option<ConsistencyReport<N>>,
+}
+
+/// The physical consistency of an identification's estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConsistencyReport<const N: usize> {
+    /// The check, with the nearest consistent estimate when the estimate is not consistent.
+    pub check: Consistency,
+    /// When the estimate is not consistent: measured against predicted torques of the nearest consistent estimate
+    /// ([`Consistency::corrected`]) on the same validation samples as [`Identification::validation`].
     pub validation: Option<Validation<N>>,
 }
 
@@ -124,9 +142,21 @@ pub fn identify<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let estimate = estimate(&obs, &layout.names, &options.estimate)?;
     let fit = validate(model, &layout, &estimate.values, &prepared);
     // The held-out error at every sample: decimated, it would depend on the samples the decimation keeps.
-    let validation = other.map(|other| validate(model, &layout, &estimate.values, &other.every_sample()));
+    let other = other.map(Prepared::every_sample);
+    let validation = other.as_ref().map(|other| validate(model, &layout, &estimate.values, other));
+    let consistency = match &options.consistency {
+        Some(consistency_options) => {
+            let check = check_consistency(model, &layout, &estimate, consistency_options)?;
+            let validation = match &other {
+                Some(other) if !check.consistent => Some(validate(model, &layout, &check.corrected, other)),
+                _ => None,
+            };
+            Some(ConsistencyReport { check, validation })
+        }
+        None => None,
+    };
     let samples = prepared.samples();
-    Ok(Identification { layout, estimate, preprocessing: prepared.report, samples, fit, validation })
+    Ok(Identification { layout, estimate, preprocessing: prepared.report, samples, fit, validation, consistency })
 }
 
 /// A noise-free record of `model` following `trajectory`: positions, velocities and the torques of parameters

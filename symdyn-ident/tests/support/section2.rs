@@ -32,8 +32,8 @@
 use nalgebra::Complex;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use symdyn_ident::arx::{ArxModel, Series};
-use symdyn_ident::linear::roots;
+use symdyn_ident::joint::arx::{ArxModel, Series};
+use symdyn_ident::joint::linear::roots;
 
 /// Sampling period (s).
 pub const TS: f64 = 1e-3;

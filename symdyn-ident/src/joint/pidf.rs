@@ -1,6 +1,8 @@
-//! PIDF position controller (Lantos 1993, section 2): a PID with filtered derivative plus a feedforward `F` of the
-//! desired velocity, designed in continuous time for the identified plant with a phase-margin target, implemented
-//! by its step-equivalent (zero-order-hold) discrete form, and checked in closed loop in discrete time.
+//! PIDF position controller design (Lantos 1993, section 2): a PID with filtered derivative plus a feedforward `F` of
+//! the desired velocity, designed in continuous time for the identified plant with a phase-margin target,
+//! implemented by its step-equivalent (zero-order-hold) discrete form — `symdyn-control`'s PID loop
+//! ([`PidGains`] with [`Discretization::StepEquivalent`]) — and checked in closed loop in discrete time with that
+//! loop.
 //!
 //! # The controller
 //!
@@ -54,7 +56,9 @@
 //!
 //! # Discrete implementation
 //!
-//! The step-equivalent form `C(z) = (1 − z⁻¹) Z{C(s)/s}` (the samples of the controller's step response are kept):
+//! The design's result is [`Pidf::gains`], the gains of `symdyn-control`'s PID loop ([`PidLoop`], run per joint by
+//! [`Pid`]) in the step-equivalent form `C(z) = (1 − z⁻¹) Z{C(s)/s}` (the samples of the controller's step response
+//! are kept; no output limit), with the feedforward `K_f = F`:
 //!
 //! ```text
 //! C(z) = K_P + K_I T_s z⁻¹/(1 − z⁻¹) + (K_D/T_f)(1 − z⁻¹)/(1 − p z⁻¹),   p = e^{−T_s/T_f}
@@ -63,21 +67,27 @@
 //! ```
 //!
 //! i.e. the difference equation `u(k) = (1 + p) u(k−1) − p u(k−2) + q₀ e(k) + q₁ e(k−1) + q₂ e(k−2) + F v_d(k)`
-//! with `e = r − y` ([`DiscretePidf`], run by [`PidfState`]).
+//! with `e = r − y` ([`PidGains::transfer_function`], [`Pidf::transfer_function`]). A PIDF in series form whose
+//! derivative zero lies above the filter pole, or that has none, has a negative `K_D`: a lag.
 //!
 //! # Check ([`check`])
 //!
 //! The discrete closed loop with a discrete plant (e.g. the identified ARX model itself): its poles (roots of
 //! `A(z⁻¹) P(z⁻¹) + z⁻ᵈ B(z⁻¹) Q(z⁻¹)` for `C = Q/P`, by the eigenvalues of the companion matrix), the discrete
-//! margins, the unit-step response (overshoot, 10–90 % rise time, 2 % settling time) and the unit-ramp response
-//! without and with the feedforward (largest tracking error and the error at the end of the run: with two
-//! integrators it tends to zero; the feedforward shrinks the transient lag).
+//! margins, and, with the controller run as a user runs it (a [`Pid`] on the plant's samples), the unit-step
+//! response (overshoot, 10–90 % rise time, 2 % settling time) and the unit-ramp response without and with the
+//! feedforward (largest tracking error and the error at the end of the run: with two integrators it tends to zero;
+//! the feedforward shrinks the transient lag).
 
 use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
+use symdyn_control::{Controller, Measurement, Phase, Pid, PidGains, PidTransferFunction, Reference};
 
-use crate::arx::{ArxModel, IdentError};
-use crate::linear::{self, ContinuousModel};
+use crate::joint::arx::{ArxModel, IdentError};
+use crate::joint::linear::{self, ContinuousModel};
+
+#[cfg(doc)]
+use symdyn_control::{Discretization, PidLoop};
 
 /// A real pole slower than `ω_c / SLOW_POLE_RATIO` counts as the plant's integrator for the feedforward gain.
 const SLOW_POLE_RATIO: f64 = 100.0;
@@ -212,21 +222,8 @@ pub struct Margins {
     pub phase_crossover: Option<f64>,
 }
 
-/// The step-equivalent discrete controller `u(k) = −den₁ u(k−1) − den₂ u(k−2) + num₀ e(k) + num₁ e(k−1) +
-/// num₂ e(k−2) + F v_d(k)`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DiscretePidf {
-    /// `q₀, q₁, q₂` (coefficients of `z⁰, z⁻¹, z⁻²`).
-    pub num: [f64; 3],
-    /// `1, −(1 + p), p`.
-    pub den: [f64; 3],
-    /// The feedforward gain `F` on the desired velocity (0 when there is none).
-    pub feedforward: f64,
-    /// Sampling period (s).
-    pub ts: f64,
-}
-
-/// The designed controller: its parameters in series and parallel form, the discrete form and the design figures.
+/// The designed controller: its parameters in series form, the gains of the loop that implements it, and the design
+/// figures.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Pidf {
     /// Series-form gain `k` (= `K_I`).
@@ -237,18 +234,12 @@ pub struct Pidf {
     pub derivative_zero: Option<f64>,
     /// Derivative filter pole `ω_f` (rad/s).
     pub filter_pole: f64,
-    /// Parallel form `K_P`.
-    pub kp: f64,
-    /// Parallel form `K_I`.
-    pub ki: f64,
-    /// Parallel form `K_D`.
-    pub kd: f64,
-    /// Derivative filter time constant `T_f = 1/ω_f` (s).
-    pub tf: f64,
-    /// Velocity feedforward `F = 1/K`; `None` when not requested or the plant has no (quasi-)integrator.
-    pub feedforward: Option<f64>,
-    /// The step-equivalent discrete form.
-    pub discrete: DiscretePidf,
+    /// The implementation: the parallel form `K_P`, `K_I`, `K_D`, the filter time constant `T_f = 1/ω_f`, the
+    /// velocity feedforward `K_f = F = 1/K` (0 when not requested or the plant has no (quasi-)integrator), no
+    /// output limit, the step-equivalent discretization.
+    pub gains: PidGains,
+    /// The sampling period of the implementation (s).
+    pub ts: f64,
     /// The phase-margin target (degrees).
     pub target_phase_margin_deg: f64,
     /// The design crossover `ω_c` (rad/s).
@@ -270,31 +261,14 @@ impl Pidf {
         Shape { wi: self.integral_zero, wd: self.derivative_zero, wf: self.filter_pole }.response(omega) * self.gain
     }
 
-    /// A fresh runtime state of the discrete controller.
-    pub fn state(&self) -> PidfState {
-        PidfState { coefficients: self.discrete.clone(), e: [0.0; 2], u: [0.0; 2] }
+    /// The implemented controller's feedback part `C(z)` ([`PidGains::transfer_function`] at the design's period).
+    pub fn transfer_function(&self) -> PidTransferFunction {
+        self.gains.transfer_function(self.ts)
     }
-}
 
-/// The runtime state of the discrete controller (two past errors and two past outputs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PidfState {
-    coefficients: DiscretePidf,
-    e: [f64; 2],
-    u: [f64; 2],
-}
-
-impl PidfState {
-    /// One sampling step: the control signal for the position error `error = r − y` and the desired velocity.
-    pub fn update(&mut self, error: f64, desired_velocity: f64) -> f64 {
-        let c = &self.coefficients;
-        let feedback = -c.den[1] * self.u[0] - c.den[2] * self.u[1]
-            + c.num[0] * error
-            + c.num[1] * self.e[0]
-            + c.num[2] * self.e[1];
-        self.u = [feedback, self.u[0]];
-        self.e = [error, self.e[0]];
-        feedback + c.feedforward * desired_velocity
+    /// True when the design has a velocity feedforward.
+    pub fn has_feedforward(&self) -> bool {
+        self.gains.velocity_feedforward != 0.0
     }
 }
 
@@ -406,22 +380,15 @@ impl Shape {
         (kp, k, kd, tf)
     }
 
-    /// The step-equivalent discrete form for the gain `k`.
-    fn discrete(&self, k: f64, feedforward: f64, ts: f64) -> DiscretePidf {
+    /// The step-equivalent loop's gains for the gain `k` and the velocity feedforward.
+    fn gains(&self, k: f64, feedforward: f64) -> PidGains {
         let (kp, ki, kd, tf) = self.parallel(k);
-        let p = (-ts / tf).exp();
-        let dg = kd / tf;
-        DiscretePidf {
-            num: [kp + dg, ki * ts - (1.0 + p) * kp - 2.0 * dg, p * kp - p * ki * ts + dg],
-            den: [1.0, -(1.0 + p), p],
-            feedforward,
-            ts,
-        }
+        PidGains::step_equivalent(kp, ki, kd, tf, feedforward)
     }
 }
 
 /// The discrete loop `C(e^{jωT_s}) G(e^{jωT_s})`.
-fn discrete_loop(plant: &ArxModel, c: &DiscretePidf, omega: f64) -> Complex<f64> {
+fn discrete_loop(plant: &ArxModel, c: &PidTransferFunction, omega: f64) -> Complex<f64> {
     let zi = Complex::from_polar(1.0, -omega * c.ts);
     let a = eval_zinv(&plant.a, zi) * zi + 1.0;
     let b = eval_zinv(&plant.b, zi) * zi * zi.powu(plant.delay as u32);
@@ -462,7 +429,7 @@ fn design_at(
     let mut k = None;
     if let Some(pd) = discrete_plant {
         let pm_and_gain = |x: f64| {
-            let l = discrete_loop(pd, &Shape::new(spec, wc, x).discrete(1.0, 0.0, ts), wc);
+            let l = discrete_loop(pd, &Shape::new(spec, wc, x).gains(1.0, 0.0).transfer_function(ts), wc);
             (wrap180(180.0 + l.arg().to_degrees()), 1.0 / l.norm())
         };
         let grid = 90;
@@ -501,7 +468,6 @@ fn design_at(
              {wc:.4} rad/s"
         ));
     }
-    let (kp, ki, kd, tf) = shape.parallel(k);
     let mut feedforward = None;
     if spec.feedforward {
         let (quasi, replaced) = plant.with_integrators(wc / SLOW_POLE_RATIO);
@@ -521,7 +487,9 @@ fn design_at(
             ));
         }
     }
-    let discrete = shape.discrete(k, feedforward.unwrap_or(0.0), ts);
+    let gains = shape.gains(k, feedforward.unwrap_or(0.0));
+    gains.validate("1").map_err(|e| format!("at ω_c = {wc:.4} rad/s the controller cannot be implemented: {e}"))?;
+    let discrete = gains.transfer_function(ts);
     let nyquist = std::f64::consts::PI / ts;
     let continuous_loop =
         |w: f64| k * shape.response(w) * plant.frequency_response(w) * Complex::from_polar(1.0, -w * ts / 2.0);
@@ -533,12 +501,8 @@ fn design_at(
         integral_zero: shape.wi,
         derivative_zero: shape.wd,
         filter_pole: shape.wf,
-        kp,
-        ki,
-        kd,
-        tf,
-        feedforward,
-        discrete,
+        gains,
+        ts,
         target_phase_margin_deg: target,
         design_crossover: wc,
         lead_deg: x.atan().to_degrees(),
@@ -660,16 +624,17 @@ pub struct CheckReport {
     pub ramp_with_feedforward: Option<RampReport>,
 }
 
-/// Checks `controller` in discrete closed loop with the discrete `plant` (sampling periods must agree).
+/// Checks `controller` in discrete closed loop with the discrete `plant` (sampling periods must agree): the poles
+/// and margins of `C(z) G(z)`, and the step and ramp responses of the plant under a [`Pid`] with the design's gains.
 ///
 /// The run lasts until the slowest closed-loop pole has decayed to `10⁻⁶` (at least 200 samples, at most 10⁶);
 /// for an unstable loop it lasts 20 design-crossover periods.
 ///
 /// # Errors
-/// [`IdentError::InvalidOption`] when the sampling periods differ, the plant is empty or not finite, or the poles
-/// cannot be computed.
+/// [`IdentError::InvalidOption`] when the sampling periods differ, the plant is empty or not finite, the gains are
+/// not a valid PID loop, or the poles cannot be computed.
 pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentError> {
-    let ts = controller.discrete.ts;
+    let ts = controller.ts;
     if !(plant.ts.is_finite() && (plant.ts - ts).abs() <= 1e-9 * ts.abs()) {
         return Err(IdentError::InvalidOption(format!(
             "the plant is sampled every {} s, the controller every {ts} s",
@@ -684,8 +649,11 @@ pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentEr
     }
     let a: Vec<f64> = std::iter::once(1.0).chain(plant.a.iter().copied()).collect();
     let b: Vec<f64> = std::iter::repeat_n(0.0, plant.delay + 1).chain(plant.b.iter().copied()).collect();
-    let q = controller.discrete.num.to_vec();
-    let p = controller.discrete.den.to_vec();
+    let pid = Pid::new([controller.gains])
+        .map_err(|e| IdentError::InvalidOption(format!("the designed gains are not a PID loop: {e}")))?;
+    let discrete = controller.transfer_function();
+    let q = discrete.num.to_vec();
+    let p = discrete.den.to_vec();
     let characteristic = add(&mul(&a, &p), &mul(&b, &q));
     let poles = roots_zinv(&characteristic)?;
     let max_pole = poles.iter().map(|z| z.norm()).fold(0.0, f64::max);
@@ -693,7 +661,7 @@ pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentEr
 
     let wc = controller.design_crossover;
     let nyquist = std::f64::consts::PI / ts;
-    let margins = margins(&|w| discrete_loop(plant, &controller.discrete, w), wc * 1e-4, 0.999 * nyquist);
+    let margins = margins(&|w| discrete_loop(plant, &discrete, w), wc * 1e-4, 0.999 * nyquist);
 
     let samples = if stable && max_pole > 0.0 {
         ((1e-6f64).ln() / max_pole.ln()).ceil().clamp(200.0, 1e6) as usize
@@ -702,8 +670,9 @@ pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentEr
     } else {
         ((20.0 * std::f64::consts::TAU / (wc * ts)).ceil() as usize).clamp(200, 1_000_000)
     };
+    // The plant's output is the measured position; the controller sees it and the reference at every sample.
     let simulate = |reference: &dyn Fn(usize) -> f64, velocity: f64| -> Vec<f64> {
-        let mut state = controller.state();
+        let mut pid = pid.clone();
         let mut y = vec![0.0; samples];
         let mut u = vec![0.0; samples];
         for k in 0..samples {
@@ -720,7 +689,9 @@ pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentEr
                 }
             }
             y[k] = v;
-            u[k] = state.update(reference(k) - y[k], velocity);
+            let measured = Measurement { q: [y[k]], qd: [0.0] };
+            let desired = Reference { q: [reference(k)], qd: [velocity], qdd: [0.0], phase: Phase::Acceleration };
+            u[k] = pid.step(k as f64 * ts, ts, &measured, &desired)[0];
         }
         y
     };
@@ -753,7 +724,7 @@ pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentEr
         }
     };
     let ramp = ramp_report(0.0);
-    let ramp_with_feedforward = controller.feedforward.map(|_| ramp_report(1.0));
+    let ramp_with_feedforward = controller.has_feedforward().then(|| ramp_report(1.0));
     Ok(CheckReport {
         poles: poles.iter().map(|z| (z.re, z.im)).collect(),
         max_pole_magnitude: max_pole,

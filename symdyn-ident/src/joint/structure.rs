@@ -50,9 +50,9 @@ use std::ops::RangeInclusive;
 
 use serde::Serialize;
 
-use crate::arx::gls::GlsOptions;
-use crate::arx::iv::IvOptions;
-use crate::arx::{self, ArxModel, Estimate, IdentError, Series};
+use crate::joint::arx::gls::GlsOptions;
+use crate::joint::arx::iv::IvOptions;
+use crate::joint::arx::{self, ArxModel, Estimate, IdentError, Series};
 
 /// An estimation method with its options.
 #[derive(Debug, Clone)]
@@ -202,6 +202,16 @@ impl StructureTable {
     /// The recommended model.
     pub fn recommended_model(&self) -> Option<&ArxModel> {
         self.recommended_row().and_then(|r| r.model.as_ref())
+    }
+
+    /// The candidate whose simulated output fits best (the highest finite [`Metrics::fit_percent`]; the first of
+    /// equals), with its fit — the paper's other criterion, which the recommendation weighs after the residual tests.
+    pub fn best_fit_row(&self) -> Option<(&Row, f64)> {
+        self.rows
+            .iter()
+            .filter_map(|r| r.metrics.as_ref().map(|m| (r, m.fit_percent)))
+            .filter(|(_, f)| f.is_finite())
+            .max_by(|a, b| a.1.total_cmp(&b.1))
     }
 
     /// The table as text for a person: one line per candidate, `*` marks the recommended one; the whiteness and
@@ -356,7 +366,7 @@ pub fn select(
                 };
                 match method.estimate(series, order, delay) {
                     Ok(est) => {
-                        row.metrics = Some(metrics(series, &est, options, y_spread));
+                        row.metrics = Some(metrics(series, &est, options));
                         row.model = Some(est.model.clone());
                         row.estimate = Some(est);
                     }
@@ -376,11 +386,31 @@ pub fn select(
     Ok(StructureTable { samples: series.output.len(), options: options.clone(), rows, recommended, reason })
 }
 
+/// The simulated-output fit `100·(1 − ‖y − ŷ‖/‖y − ȳ‖)` in percent of the measured `y` by the simulated `ŷ` (over
+/// the samples both have); `-inf` when the simulation is not finite, NaN for a constant `y` or no samples.
+pub fn fit_percent(y: &[f64], y_hat: &[f64]) -> f64 {
+    let n = y.len().min(y_hat.len());
+    if n == 0 {
+        return f64::NAN;
+    }
+    let mean = y[..n].iter().sum::<f64>() / n as f64;
+    let spread = y[..n].iter().map(|v| (v - mean).powi(2)).sum::<f64>().sqrt();
+    let error = y[..n].iter().zip(y_hat).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+    let fit = 100.0 * (1.0 - error / spread);
+    if fit.is_finite() {
+        fit
+    } else if error.is_finite() {
+        f64::NAN
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
 fn mean(v: &[f64]) -> f64 {
     if v.is_empty() { 0.0 } else { v.iter().sum::<f64>() / v.len() as f64 }
 }
 
-fn metrics(series: &Series, est: &Estimate, options: &SelectOptions, y_spread: f64) -> Metrics {
+fn metrics(series: &Series, est: &Estimate, options: &SelectOptions) -> Metrics {
     let n = est.residuals.len();
     let p = 2 * est.model.order();
     let v = est.loss;
@@ -416,9 +446,7 @@ fn metrics(series: &Series, est: &Estimate, options: &SelectOptions, y_spread: f
         })
         .collect();
 
-    let y_hat = est.model.simulate(&series.input);
-    let err = series.output.iter().zip(&y_hat).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
-    let fit = 100.0 * (1.0 - err / y_spread);
+    let fit = fit_percent(&series.output, &est.model.simulate(&series.input));
     Metrics {
         samples: n,
         parameters: p,
@@ -430,7 +458,7 @@ fn metrics(series: &Series, est: &Estimate, options: &SelectOptions, y_spread: f
         fit_percent: if fit.is_finite() { fit } else { f64::NEG_INFINITY },
         iterations: est.iterations,
         converged: est.converged,
-        stable: crate::linear::poles(&est.model).iter().all(|z| acceptable_pole(*z)),
+        stable: crate::joint::linear::poles(&est.model).iter().all(|z| acceptable_pole(*z)),
     }
 }
 
@@ -635,5 +663,30 @@ mod tests {
         // With no stable candidate at all, the best fit is still reported.
         let rows = vec![row(1, 50.0, false, false), row(2, 70.0, false, false)];
         assert_eq!(recommend(&rows, &methods, &options).0, Some(1));
+    }
+
+    #[test]
+    fn fit_is_100_for_a_perfect_simulation() {
+        let y = [1.0, 2.0, 3.0, 2.0];
+        assert!((fit_percent(&y, &y) - 100.0).abs() < 1e-12);
+        // The mean is the fit of 0 %.
+        assert!((fit_percent(&y, &[2.0; 4])).abs() < 1e-12);
+        assert_eq!(fit_percent(&y, &[f64::INFINITY; 4]), f64::NEG_INFINITY);
+        assert!(fit_percent(&[1.0; 3], &[0.0; 3]).is_nan(), "a constant output has no spread to fit");
+    }
+
+    #[test]
+    fn the_best_fit_row_is_the_highest_finite_fit() {
+        let table = |rows: Vec<Row>| StructureTable {
+            samples: 1000,
+            options: SelectOptions::default(),
+            rows,
+            recommended: Some(0),
+            reason: String::new(),
+        };
+        let t = table(vec![row(1, 40.0, true, true), row(2, f64::NEG_INFINITY, false, false), row(3, 80.0, true, false)]);
+        let (best, fit) = t.best_fit_row().expect("finite fits");
+        assert_eq!((best.order, fit), (3, 80.0));
+        assert!(table(vec![row(1, f64::NAN, true, true)]).best_fit_row().is_none());
     }
 }

@@ -10,8 +10,9 @@
 //! `zᵀ(t) = (−ŷ(t−1), …, −ŷ(t−m), u(t−d−1), …, u(t−d−m))`; solve for a new `p̂`; repeat until the relative change
 //! `‖p̂ₖ − p̂ₖ₋₁‖ / ‖p̂ₖ‖` falls below the tolerance or the iteration limit is reached. Before each simulation the poles
 //! of `Â` are tested, and a pole outside the unit circle — typically the pole near `z = 1` of a joint's integrator
-//! that an estimate pushed just outside — is moved inside by the paper's correction ([`crate::linear::stabilize`]
-//! with no extra margin: reflected to modulus `1/|p|` at the same angle), so the auxiliary model never blows up.
+//! that an estimate pushed just outside — is moved inside by the paper's correction
+//! ([`crate::joint::linear::stabilize`] with no extra margin: reflected to modulus `1/|p|` at the same angle), so the
+//! auxiliary model never blows up.
 //! Only the auxiliary model is corrected; the estimate reported is the IV solution itself.
 //!
 //! **Which input drives the instruments** ([`Instruments`]):
@@ -398,9 +399,9 @@ pub(crate) fn check_iteration_options(max_iterations: usize, tolerance: f64) -> 
 }
 
 /// Simulates `model` on `u` after reflecting any pole of `A` outside the unit circle into it (the paper's correction,
-/// [`crate::linear::stabilize`] with no extra margin).
+/// [`crate::joint::linear::stabilize`] with no extra margin).
 fn simulate_stable(model: &ArxModel, u: &[f64]) -> Result<Vec<f64>, IdentError> {
-    let (stable, _) = crate::linear::stabilize(model, 0.0);
+    let (stable, _) = crate::joint::linear::stabilize(model, 0.0);
     let y = stable.simulate(u);
     if y.iter().all(|v| v.is_finite()) {
         Ok(y)

@@ -1,7 +1,8 @@
 //! Linear model tools (Lantos 1993, section 2): poles, zeros and stability of an ARX model, the paper's correction
 //! of a pole that drifted out of the unit circle ([`stabilize`]), and the zero-order-hold conversions between the
-//! discrete model and its continuous equivalent ([`d2c`], [`c2d`]) with the factorized continuous form of the
-//! paper's eq. 10 ([`ContinuousModel::factorized`]).
+//! discrete model and its continuous equivalent ([`d2c`], [`c2d`]; [`d2c_coefficients`] for a transfer function
+//! given by its coefficients) with the factorized continuous form of the paper's eq. 10
+//! ([`ContinuousModel::factorized`]).
 //!
 //! # Conventions
 //!
@@ -19,13 +20,22 @@ mod continuous;
 mod logm;
 mod roots;
 mod stabilize;
+mod transfer;
 
 pub use continuous::{ContinuousModel, Factorized, FirstOrder, SecondOrder, c2d, d2c};
 pub use roots::{poly_from_roots, polyval, roots};
 pub use stabilize::{Correction, CorrectionKind, stabilize};
+pub use transfer::d2c_coefficients;
 
-use crate::arx::ArxModel;
+use crate::joint::arx::ArxModel;
 use nalgebra::Complex;
+
+/// The default rate (rad/s) below which a real pole of the continuous equivalent of a model sampled every `ts`
+/// seconds counts as an integrator for its gain ([`ContinuousModel::with_integrators`]): `10⁻³/ts`, the pole of a
+/// discrete pole within 0.1 % of `z = 1`.
+pub fn default_integrator_rate(ts: f64) -> f64 {
+    1e-3 / ts
+}
 
 /// The denominator `zⁿ + a₁ zⁿ⁻¹ + … + a_n` and numerator `b₁ zⁿ⁻¹ + … + b_n` of `G(z)` (without the delay), both
 /// highest first, with `n = max(len a, len b)` (the shorter list padded with zeros at the end).

@@ -2,7 +2,7 @@
 //! the pole in the neighborhood of z = 1 if it became numerically unstable".
 
 use super::roots::poly_from_roots;
-use crate::arx::ArxModel;
+use crate::joint::arx::ArxModel;
 use nalgebra::Complex;
 
 /// A pole closer than this to `z = 1` is integrator-like: its correction keeps `B` unchanged.

@@ -12,6 +12,8 @@ pub mod ls;
 
 use nalgebra::DMatrix;
 
+use crate::data::{DataError, Table};
+
 /// A discrete-time SISO ARX model `A(z⁻¹) y = B(z⁻¹) z⁻ᵈ x`.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ArxModel {
@@ -95,6 +97,25 @@ pub struct Series {
 }
 
 impl Series {
+    /// The series of an input, an output and optionally a reference column of `table`, sampled every `ts` seconds.
+    pub fn from_table(
+        table: &Table,
+        input: &str,
+        output: &str,
+        reference: Option<&str>,
+        ts: f64,
+    ) -> Result<Series, DataError> {
+        Ok(Series {
+            input: table.column(input)?.to_vec(),
+            output: table.column(output)?.to_vec(),
+            reference: match reference {
+                Some(r) => Some(table.column(r)?.to_vec()),
+                None => None,
+            },
+            ts,
+        })
+    }
+
     /// Checks the data: equal lengths, finite values, a positive period; names the first problem.
     pub fn validate(&self) -> Result<(), IdentError> {
         if !(self.ts.is_finite() && self.ts > 0.0) {

@@ -19,7 +19,7 @@
 use super::logm::logm;
 use super::roots::{poly_from_roots, polyval, roots, sort_roots};
 use super::{poles_of, polynomials};
-use crate::arx::{ArxModel, IdentError};
+use crate::joint::arx::{ArxModel, IdentError};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// Leading numerator coefficients below this fraction of the largest one (in dimensionless time) are rounding

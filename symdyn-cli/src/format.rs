@@ -1,0 +1,69 @@
+//! Number and polynomial formatting shared by the command's text reports: five significant digits, signed sums,
+//! powers of `z⁻¹`.
+
+/// Five significant digits, in plain notation for moderate magnitudes and scientific otherwise; no `-0`.
+pub fn g5(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let e = x.abs().log10().floor();
+    if (-3.0..6.0).contains(&e) {
+        let decimals = (4.0 - e).max(0.0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+/// Terms joined with their signs (`a − b + c`, a leading `−` for a negative first term); `0` when there are none.
+pub fn signed_sum(terms: impl Iterator<Item = (bool, String)>) -> String {
+    let mut s = String::new();
+    for (negative, term) in terms {
+        if s.is_empty() {
+            if negative {
+                s.push('−');
+            }
+        } else {
+            s.push_str(if negative { " − " } else { " + " });
+        }
+        s.push_str(&term);
+    }
+    if s.is_empty() { "0".into() } else { s }
+}
+
+/// `z⁻ⁱ` with superscript digits.
+pub fn z_power(i: usize) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let exponent: String = i.to_string().chars().map(|c| DIGITS[c.to_digit(10).unwrap_or(0) as usize]).collect();
+    format!("z⁻{exponent}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{g5, signed_sum, z_power};
+
+    #[test]
+    fn five_significant_digits_without_a_negative_zero() {
+        assert_eq!(g5(0.0), "0");
+        assert_eq!(g5(-0.0), "0");
+        assert_eq!(g5(24.3712), "24.371");
+        assert_eq!(g5(-0.001234567), "-0.0012346");
+        assert_eq!(g5(1.5), "1.5");
+        assert_eq!(g5(123456.0), "123456");
+        assert_eq!(g5(1.0e7), "1.0000e7");
+        assert_eq!(g5(2.5e-5), "2.5000e-5");
+        assert_eq!(g5(f64::INFINITY), "inf");
+    }
+
+    #[test]
+    fn sums_carry_their_signs() {
+        let terms = [(true, "a".to_string()), (false, "b".to_string()), (true, "c".to_string())];
+        assert_eq!(signed_sum(terms.into_iter()), "−a + b − c");
+        assert_eq!(signed_sum(std::iter::empty()), "0");
+        assert_eq!(z_power(12), "z⁻¹²");
+    }
+}
