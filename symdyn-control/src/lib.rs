@@ -49,7 +49,7 @@ pub use computed_torque::ComputedTorque;
 pub use error::ControlError;
 pub use motion::{Measurement, Phase, Reference, Trajectory};
 pub use pd_gravity::PdGravity;
-pub use pid::{Pid, PidGains};
+pub use pid::{Discretization, Pid, PidGains, PidLoop, PidTransferFunction};
 pub use slotine_li::{
     AdaptiveState, CompositeAdaptation, CompositeGain, ContinuousTime, LeastSquaresGain, SlotineLi, SlotineLiGains,
     balanced_gamma_inverse, lyapunov, nonnegative_physical_bounds,
