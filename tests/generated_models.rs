@@ -1,7 +1,8 @@
 //! The compiled models of `generated/` against the library, called through the `RobotModel` trait, at 100 seeded
-//! random states per built-in robot: inverse dynamics = numeric RNEA; H, C and D = the symbolic model;
-//! forward_dynamics(inverse_dynamics(q̈)) = q̈; Y_b · base_parameters(π) = τ with q̇_r = q̇, q̈_r = q̈, and
-//! = Y(q, q̇, q̇_r, q̈_r) · π of the symbolic model with q̇_r ≠ q̇.
+//! random states per compiled model (each registry robot with one, through `generated::for_each_model!`): inverse
+//! dynamics = numeric RNEA; H, C and D = the symbolic model; forward_dynamics(inverse_dynamics(q̈)) = q̈;
+//! Y_b · base_parameters(π) = τ with q̇_r = q̇, q̈_r = q̈, and = Y(q, q̇, q̇_r, q̈_r) · π of the symbolic model with
+//! q̇_r ≠ q̇; and the registry's compiled robots are exactly the crate's modules.
 
 use symdyn::dynamics::{SymbolicModel, rnea};
 use symdyn::robot::sampling::{random_state, seeded};
@@ -13,9 +14,6 @@ const TOL: f64 = 1e-10;
 /// Below this norm an error is measured absolutely (a vector that is zero at every state, e.g. gravity of a
 /// horizontal joint).
 const FLOOR: f64 = 1e-9;
-
-/// The built-in robots with their generated models; `every_builtin_robot_is_checked` keeps the list complete.
-const CHECKED: &[&str] = &["scara", "puma560", "puma560_3dof", "panda", "puma560_urdf", "emps"];
 
 fn array<const N: usize>(v: &[f64]) -> [f64; N] {
     v.try_into().unwrap_or_else(|_| panic!("a state of {} entries for a model of {N} joints", v.len()))
@@ -83,41 +81,41 @@ fn check<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, name: &
     }
 }
 
-#[test]
-fn scara_matches_the_library() {
-    check(&generated::Scara, "scara", &generated::Scara::STANDARD_PARAMETERS, 41);
+/// The seed of a robot's random states: 41 for the registry's first robot, 42 for the next, and so on.
+fn seed(name: &str) -> u64 {
+    let index = robots::names().iter().position(|n| *n == name).unwrap_or_else(|| panic!("{name} is not built in"));
+    41 + index as u64
+}
+
+/// One test per compiled model, named for its robot (`matches_the_library::scara`).
+macro_rules! check_every_model {
+    ($($module:ident => $model:ident),* $(,)?) => {
+        mod matches_the_library {
+            $(
+                #[test]
+                fn $module() {
+                    let name = stringify!($module);
+                    let standard = &generated::$model::STANDARD_PARAMETERS;
+                    super::check(&generated::$model, name, standard, super::seed(name));
+                }
+            )*
+        }
+    };
+}
+generated::for_each_model!(check_every_model);
+
+/// The registry's `model` entry of every robot, as the compiled modules are exported.
+macro_rules! model_types {
+    ($($module:ident => $model:ident),* $(,)?) => {
+        vec![$((stringify!($module), stringify!($model))),*]
+    };
 }
 
 #[test]
-fn puma560_matches_the_library() {
-    check(&generated::Puma560, "puma560", &generated::Puma560::STANDARD_PARAMETERS, 42);
-}
-
-#[test]
-fn puma560_3dof_matches_the_library() {
-    check(&generated::Puma5603Dof, "puma560_3dof", &generated::Puma5603Dof::STANDARD_PARAMETERS, 43);
-}
-
-#[test]
-fn panda_matches_the_library() {
-    check(&generated::Panda, "panda", &generated::Panda::STANDARD_PARAMETERS, 44);
-}
-
-#[test]
-fn puma560_urdf_matches_the_library() {
-    check(&generated::Puma560Urdf, "puma560_urdf", &generated::Puma560Urdf::STANDARD_PARAMETERS, 45);
-}
-
-#[test]
-fn emps_matches_the_library() {
-    check(&generated::Emps, "emps", &generated::Emps::STANDARD_PARAMETERS, 46);
-}
-
-#[test]
-fn every_builtin_robot_is_checked() {
-    let mut builtin = robots::names();
-    let mut checked = CHECKED.to_vec();
-    builtin.sort_unstable();
-    checked.sort_unstable();
-    assert_eq!(checked, builtin, "add a `*_matches_the_library` test (and CHECKED entry) for each new built-in robot");
+fn every_registry_robot_with_a_compiled_model_has_a_module_and_every_module_a_registry_robot() {
+    let registry: Vec<(&str, &str)> = robots::compiled().map(|d| (d.name, d.model.unwrap_or_default())).collect();
+    let modules: Vec<(&str, &str)> = generated::for_each_model!(model_types);
+    assert_eq!(modules, registry, "generated's modules (left) and the registry's compiled robots (right) differ; run \
+         generated/regenerate");
+    assert_eq!(generated::MODELS, robots::compiled_names().as_slice());
 }

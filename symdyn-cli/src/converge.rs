@@ -17,10 +17,10 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use generated::{Puma560, Puma5603Dof};
-use serde::Serialize;
 use symdyn_control::Strategy;
 use symdyn_model::RobotModel;
-use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, MultistepReport, Payload, PayloadReport};
+use symdyn_sim::convergence::report::{JsonReport, multistep_table, payload_table, run_table};
+use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, MultistepReport, Payload};
 use symdyn_sim::{Drive, VelocityMeasurement};
 
 use crate::args::{RobotArgs, parse_list};
@@ -40,7 +40,7 @@ pub enum ImageFormat {
 #[derive(Debug, Clone, clap::Args)]
 pub struct ConvergeArgs {
     /// A built-in robot with a compiled model: scara (the paper's Table 1), puma560_3dof (Table 2), puma560, …
-    #[arg(value_name = "ROBOT")]
+    #[arg(value_name = "ROBOT", long_help = robot_help())]
     pub robot: String,
     /// Controller sampling period in seconds (default: 0.005 for scara, 0.001 otherwise, as in the paper).
     #[arg(long, value_name = "SECONDS", value_parser = crate::d2c::parse_period)]
@@ -97,8 +97,19 @@ pub struct ConvergeArgs {
     pub velocity_cutoff: Option<f64>,
 }
 
+/// The long help of ROBOT: every robot with a compiled model, from the registry.
+fn robot_help() -> String {
+    format!(
+        "A built-in robot with a compiled model: {} (scara is the paper's Table 1, puma560_3dof its Table 2)",
+        models::compiled_list()
+    )
+}
+
 /// The radius of the solid sphere whose inertia a `--payload` has unless `--payload-inertia` is given (m).
 const PAYLOAD_SPHERE_RADIUS: f64 = 0.05;
+
+/// What the report says of the load's inertia when it is that sphere's.
+const PAYLOAD_SPHERE: &str = "a solid sphere of radius 5 cm";
 
 /// The robot `--multistep` runs (its arm with the wrist locked is the compiled `puma560_3dof`).
 const MULTISTEP_ROBOT: &str = "puma560";
@@ -173,53 +184,6 @@ fn parse_payload(payload: &str, inertia: Option<&str>) -> Result<Payload> {
     Ok(Payload { mass, com, inertia })
 }
 
-/// One row of `--json`'s `parameters`.
-#[derive(Debug, Serialize)]
-struct ParameterJson {
-    name: String,
-    real: f64,
-    estimated: f64,
-    accuracy_percent: Option<f64>,
-}
-
-/// The `--json` object.
-#[derive(Debug, Serialize)]
-struct ConvergeJson {
-    robot: String,
-    parameters: Vec<ParameterJson>,
-    max_tracking_error: Vec<f64>,
-    saturated_samples: usize,
-    simulated_seconds: f64,
-}
-
-impl ConvergeJson {
-    /// The object of a run with its table rows `parameters`.
-    fn of<const N: usize>(report: &ConvergenceReport<N>, parameters: Vec<ParameterJson>) -> Self {
-        ConvergeJson {
-            robot: report.robot.to_string(),
-            parameters,
-            max_tracking_error: report.max_tracking_error.to_vec(),
-            saturated_samples: report.saturated_samples,
-            simulated_seconds: report.simulated_seconds,
-        }
-    }
-
-    /// The object of a run with the base parameters as its rows.
-    fn of_run<const N: usize>(report: &ConvergenceReport<N>) -> Self {
-        let parameters = report
-            .parameters
-            .iter()
-            .map(|p| ParameterJson {
-                name: p.name.to_string(),
-                real: p.real,
-                estimated: p.estimated,
-                accuracy_percent: p.accuracy_percent,
-            })
-            .collect();
-        Self::of(report, parameters)
-    }
-}
-
 /// Runs `symdyn converge`.
 pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
     // Everything that can be wrong with the input is checked before the (long) run.
@@ -269,8 +233,8 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
 
 /// What a run gives the command.
 struct Outcome {
-    /// The `--json` object (also the source of the table).
-    json: ConvergeJson,
+    /// The `--json` object.
+    json: JsonReport,
     /// The printed report.
     text: String,
     /// Simulated seconds over every run (both steps of `--multistep`).
@@ -323,8 +287,8 @@ impl ModelVisitor for Converge<'_> {
             draw_figures(dir, "", self.args.plot_format, &model, &report, &all, config.scale)?;
         }
         let start = format!("initial estimates {} × true", config.scale);
-        let text = table(&report, &model.joint_names(), &config, &start);
-        Ok(Outcome { json: ConvergeJson::of_run(&report), text, simulated_seconds: report.simulated_seconds })
+        let text = run_table(&report, &model.joint_names(), &config, &start);
+        Ok(Outcome { json: JsonReport::of_run(&report), text, simulated_seconds: report.simulated_seconds })
     }
 }
 
@@ -364,82 +328,16 @@ fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
         draw_figures(dir, "step1_", args.plot_format, &Puma5603Dof, &report.arm, &arm_all, arm.scale)?;
         draw_figures(dir, "step2_", args.plot_format, &Puma560, &report.full, &full_all, full.scale)?;
     }
-    let text = multistep_text(&report, &arm, &full);
+    let text = multistep_table(
+        &report,
+        &Puma5603Dof.joint_names(),
+        &Puma560.joint_names(),
+        &arm,
+        &full,
+        &MULTISTEP_WRIST,
+    );
     let simulated_seconds = report.arm.simulated_seconds + report.full.simulated_seconds;
-    Ok(Outcome { json: ConvergeJson::of_run(&report.full), text, simulated_seconds })
-}
-
-/// The report of `--multistep`: step 1's short table, the map, step 2's full table.
-fn multistep_text(
-    report: &MultistepReport<3, 25, 6, 58>,
-    arm: &ConvergenceConfig<3, 25>,
-    full: &ConvergenceConfig<6, 58>,
-) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "the multistep procedure on puma560: step 1 the arm with the wrist held at 0, step 2 the whole robot from \
-         step 1's estimates"
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "step 1: {} (the arm, the wrist lumped into link 3) on the 6-DOF plant with the wrist held — Ts = {} s, \
-         initial estimates {} × true, {} s simulated",
-        report.arm.robot, arm.sample_period, arm.scale, report.arm.simulated_seconds
-    );
-    let _ = write!(s, "{}", short_table(&report.arm, &Puma5603Dof.joint_names()));
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "lock map: the arm's 25 base parameters = A × the 6-DOF robot's 58 (wrist at 0, at rest), fitted by least \
-         squares; largest residual {:.1e} of the largest regressor entry",
-        report.map.residual
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(s, "step 2: the whole robot from step 1's values");
-    let start = format!(
-        "initial estimates: step 1's mapped onto the 6-DOF parameters, the smallest change of {} × true that agrees \
-         with them",
-        full.scale
-    );
-    let _ = write!(s, "{}", table(&report.full, &Puma560.joint_names(), full, &start));
-    s
-}
-
-/// Step 1's table of `--multistep`: the paper's columns and the judged error, the worst, the tracking and the
-/// saturation, one line each.
-fn short_table<const N: usize>(report: &ConvergenceReport<N>, joints: &[&str; N]) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::new();
-    let width = report.parameters.iter().map(|p| p.name.len()).max().unwrap_or(4).max(9);
-    let _ = writeln!(
-        s,
-        "{:>3}  {:<width$}  {:>12}  {:>12}  {:>10}  {:>8}",
-        "P", "parameter", "real", "estimated", "accuracy", "judged"
-    );
-    for (k, p) in report.parameters.iter().enumerate() {
-        let accuracy = p.accuracy_percent.map_or("—".to_string(), |a| format!("{a:.1} %"));
-        let _ = writeln!(
-            s,
-            "{:>3}  {:<width$}  {:>12.6}  {:>12.6}  {:>10}  {:>6.2} %",
-            k + 1,
-            p.name,
-            p.real,
-            p.estimated,
-            accuracy,
-            100.0 * p.judged_error
-        );
-    }
-    if let Some((name, worst)) = report.worst() {
-        let _ = writeln!(s, "worst judged error: {:.2} % ({name})", 100.0 * worst);
-    }
-    let errors: Vec<String> =
-        joints.iter().zip(&report.max_tracking_error).map(|(j, e)| format!("{j} {e:.3e}")).collect();
-    let _ = writeln!(s, "max tracking error: {}", errors.join(", "));
-    let _ = writeln!(s, "saturated samples: {}", report.saturated_samples);
-    s
+    Ok(Outcome { json: JsonReport::of_run(&report.full), text, simulated_seconds })
 }
 
 /// `--payload`: the load identified on `model`'s last link with the robot frozen.
@@ -465,116 +363,10 @@ where
     if let Some(dir) = &args.plot {
         draw_figures(dir, "", args.plot_format, &model, &report.run, &report.tuned, config.scale)?;
     }
-    let rows = report
-        .load
-        .iter()
-        .map(|l| ParameterJson {
-            name: l.name.clone(),
-            real: l.real,
-            estimated: l.estimated,
-            accuracy_percent: convergence::accuracy_percent(l.real, l.estimated),
-        })
-        .collect();
-    let json = ConvergeJson::of(&report.run, rows);
-    let text = payload_table(&report, &model.joint_names(), config, payload, args.payload_inertia.is_some());
+    let json = JsonReport::of_payload(&report);
+    let note = args.payload_inertia.is_none().then_some(PAYLOAD_SPHERE);
+    let text = payload_table(&report, &model.joint_names(), config, payload, note);
     Ok(Outcome { json, text, simulated_seconds: report.run.simulated_seconds })
-}
-
-/// The report of `--payload`: the load's parameters (real, estimated, accuracy, identifiable), the tuned base
-/// parameters, the frozen ones' drift, tracking and saturation.
-fn payload_table<const N: usize, const B: usize>(
-    report: &PayloadReport<N>,
-    joints: &[&str; N],
-    config: &ConvergenceConfig<N, B>,
-    payload: &Payload,
-    inertia_given: bool,
-) -> String {
-    use std::fmt::Write as _;
-    let run = &report.run;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "robot: {} — payload identification on link {N}: the robot's base parameters frozen at their values, the {} \
-         the load changes tuned; Ts = {} s, initial estimates the robot's values + {} × the load's contribution, {} \
-         s simulated",
-        run.robot,
-        report.tuned.len(),
-        config.sample_period,
-        config.scale,
-        run.simulated_seconds
-    );
-    let [ixx, iyy, izz, ixy, ixz, iyz] = payload.inertia;
-    let [x, y, z] = payload.com;
-    let _ = writeln!(
-        s,
-        "load: {} kg, centre of mass ({x}, {y}, {z}) m in the link {N} frame, inertia about it IXX {ixx:.6}, IXY \
-         {ixy:.6}, IXZ {ixz:.6}, IYY {iyy:.6}, IYZ {iyz:.6}, IZZ {izz:.6} kg m²{}",
-        payload.mass,
-        if inertia_given { "" } else { " (a solid sphere of radius 5 cm)" }
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "the load's standard parameters about the link {N} frame's origin (XX = IXX + M (CY² + CZ²), XY = IXY − M CX \
-         CY, …, MX = M CX, …, M):"
-    );
-    let _ = writeln!(s, "{:<9}  {:>12}  {:>12}  {:>10}  identifiable", "load", "real", "estimated", "accuracy");
-    for l in &report.load {
-        let accuracy =
-            convergence::accuracy_percent(l.real, l.estimated).map_or("—".to_string(), |a| format!("{a:.1} %"));
-        let identifiable = if l.identifiable { "yes" } else { "no" };
-        let _ = writeln!(s, "{:<9}  {:>12.6}  {:>12.6}  {:>10}  {identifiable}", l.name, l.real, l.estimated, accuracy);
-    }
-    let _ = writeln!(
-        s,
-        "the base parameters see {} independent combination(s) of the load's {} parameters; identifiable: yes where \
-         they determine the parameter on its own, no where they see it only in combinations with others or not at \
-         all; estimated: the least-squares load of minimum norm; accuracy = 100 · real / estimated",
-        report.identifiable_combinations,
-        report.load.len()
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(s, "tuned base parameters (real: the robot's with the load):");
-    let width = report.tuned.iter().map(|&i| run.parameters[i].name.len()).max().unwrap_or(4).max(9);
-    let _ = writeln!(
-        s,
-        "{:<width$}  {:>14}  {:>14}  {:>10}  {:>8}",
-        "parameter", "real", "estimated", "accuracy", "judged"
-    );
-    for &i in &report.tuned {
-        let p = &run.parameters[i];
-        let accuracy = p.accuracy_percent.map_or("—".to_string(), |a| format!("{a:.1} %"));
-        let _ = writeln!(
-            s,
-            "{:<width$}  {:>14.6}  {:>14.6}  {:>10}  {:>6.2} %",
-            p.name,
-            p.real,
-            p.estimated,
-            accuracy,
-            100.0 * p.judged_error
-        );
-    }
-    let worst = report
-        .tuned
-        .iter()
-        .map(|&i| (run.parameters[i].name, run.parameters[i].judged_error))
-        .max_by(|a, b| a.1.total_cmp(&b.1));
-    if let Some((name, e)) = worst {
-        let _ = writeln!(s, "worst judged error of the tuned: {:.2} % ({name})", 100.0 * e);
-    }
-    let _ = writeln!(
-        s,
-        "frozen parameters ({}): largest change over the run {:.3e}",
-        B - report.tuned.len(),
-        report.frozen_drift
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(s, "max tracking error per joint:");
-    for (name, e) in joints.iter().zip(&run.max_tracking_error) {
-        let _ = writeln!(s, "  {name:<6} {e:.3e}");
-    }
-    let _ = writeln!(s, "saturated samples: {}", run.saturated_samples);
-    s
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal, and with --json).
@@ -589,61 +381,6 @@ fn progress_bar(duration: f64, quiet: bool) -> indicatif::ProgressBar {
     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar
-}
-
-/// The paper-style table and the summaries; beside the paper's columns, each parameter's share of the joint torque
-/// and its judged error (relative error where the parameter carries at least 1 % of a joint's torque, else its error's
-/// torque share over 1 %), the measure by which convergence is judged; `start` says where the estimates started.
-fn table<const N: usize, const B: usize>(
-    report: &ConvergenceReport<N>,
-    joints: &[&str; N],
-    config: &ConvergenceConfig<N, B>,
-    start: &str,
-) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "robot: {} — Slotine–Li adaptive control, Ts = {} s, {start}, {} s simulated",
-        report.robot, config.sample_period, report.simulated_seconds
-    );
-    let _ = writeln!(s);
-    let width = report.parameters.iter().map(|p| p.name.len()).max().unwrap_or(4).max(9);
-    let _ = writeln!(
-        s,
-        "{:>3}  {:<width$}  {:>14}  {:>14}  {:>10}  {:>12}  {:>8}",
-        "P", "parameter", "real", "estimated", "accuracy", "torque share", "judged"
-    );
-    for (k, p) in report.parameters.iter().enumerate() {
-        let accuracy = p.accuracy_percent.map_or("—".to_string(), |a| format!("{a:.1} %"));
-        let _ = writeln!(
-            s,
-            "{:>3}  {:<width$}  {:>14.6}  {:>14.6}  {:>10}  {:>10.3} %  {:>6.2} %",
-            k + 1,
-            p.name,
-            p.real,
-            p.estimated,
-            accuracy,
-            100.0 * p.torque_share,
-            100.0 * p.judged_error
-        );
-    }
-    let _ = writeln!(s, "accuracy = 100 · real / estimated (— where either is 0), as in the paper's tables");
-    let _ = writeln!(
-        s,
-        "torque share: the largest share of a joint's RMS torque the parameter carries along the motion; judged: the \
-         relative error where that share is ≥ 1 %, else the error's torque share over 1 %"
-    );
-    if let Some((name, worst)) = report.worst() {
-        let _ = writeln!(s, "worst judged error: {:.2} % ({name})", 100.0 * worst);
-    }
-    let _ = writeln!(s);
-    let _ = writeln!(s, "max tracking error per joint:");
-    for (name, e) in joints.iter().zip(&report.max_tracking_error) {
-        let _ = writeln!(s, "  {name:<6} {e:.3e}");
-    }
-    let _ = writeln!(s, "saturated samples: {}", report.saturated_samples);
-    s
 }
 
 /// The paper's Figs 2–5: path (reference and actual per joint), tracking error, controller output (torque command

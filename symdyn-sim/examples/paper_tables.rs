@@ -1,6 +1,7 @@
 //! The paper's Tables 1 and 2 reproduced and beaten: the SCARA at 5 ms and the 3-DOF PUMA 560 at 1 ms from 5×
-//! initial estimates, with drives, under the tuned defaults of `symdyn_sim::convergence`; each of our base
-//! parameters beside the paper's estimate of the same quantity where its groups give it.
+//! initial estimates, with drives, under the tuned defaults of `symdyn_sim::convergence`, in the tables of
+//! `symdyn_sim::convergence::report` (those `symdyn converge` prints); then each of our base parameters beside the
+//! paper's estimate of the same quantity where its groups give it.
 //!
 //! ```text
 //! cargo run --release -p symdyn-sim --example paper_tables
@@ -21,7 +22,7 @@ use std::time::Instant;
 use generated::{Puma560, Puma5603Dof, Scara};
 use symdyn_control::RobotModel;
 use symdyn_sim::Drive;
-use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, Payload, SIGNIFICANT_TORQUE_SHARE};
+use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, Payload, SIGNIFICANT_TORQUE_SHARE, report};
 
 /// The PUMA 560's gear ratios (robots/descriptions/puma560.toml).
 const PUMA_GEAR: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
@@ -118,17 +119,17 @@ fn percent(x: Option<f64>) -> String {
     x.map_or("—".to_string(), |a| format!("{a:.1} %"))
 }
 
-/// Prints our table beside the paper's, the tracking errors and the saturation count.
-fn table<const N: usize>(
+/// The paper's groups beside ours: for each of our base parameters that is a combination of the paper's groups, our
+/// estimate's accuracy and the paper's real value, estimate and accuracy of that combination.
+fn beside_the_paper<const N: usize>(
     report: &ConvergenceReport<N>,
     correspondences: &[Correspondence],
     real: &[f64],
     estimated: &[f64],
-    joints: &[&str; N],
 ) {
     println!(
-        "{:<6} {:>12} {:>12} {:>9} {:>8}   | {:<22} {:>10} {:>10} {:>9}",
-        "ours", "real", "estimated", "accuracy", "judged", "paper's groups", "real", "estimated", "accuracy"
+        "{:<6} {:>9}   | {:<22} {:>10} {:>10} {:>9}",
+        "ours", "accuracy", "paper's groups", "real", "estimated", "accuracy"
     );
     for p in &report.parameters {
         let paper = correspondences.iter().find(|c| c.ours == p.name);
@@ -139,19 +140,10 @@ fn table<const N: usize>(
             }
             None => "(not in the paper's model)".to_string(),
         };
-        println!(
-            "{:<6} {:>12.5} {:>12.5} {:>9} {:>7.2}%   | {right}",
-            p.name,
-            p.real,
-            p.estimated,
-            percent(p.accuracy_percent),
-            100.0 * p.judged_error
-        );
+        println!("{:<6} {:>9}   | {right}", p.name, percent(p.accuracy_percent));
     }
-    let max = report.max_tracking_error.iter().zip(joints).map(|(e, j)| format!("{j} {e:.2e}")).collect::<Vec<_>>();
     let last = report.final_tracking_error.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>();
-    println!("max tracking error: {} (last tenth of the run: {})", max.join(", "), last.join(", "));
-    println!("saturated samples: {}", report.saturated_samples);
+    println!("tracking error over the last tenth of the run: {}", last.join(", "));
 }
 
 fn worst_significant<const N: usize>(report: &ConvergenceReport<N>) -> (&'static str, f64) {
@@ -188,14 +180,14 @@ fn run_both<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     let started = Instant::now();
     let ours = convergence::run(model.clone(), &config, &mut |_| {})?;
     let wall = started.elapsed().as_secs_f64();
-    table(&ours, correspondences, real, estimated, &model.joint_names());
-    let worst = ours.worst().unwrap_or(("", 0.0));
+    let start = format!("initial estimates {} × true", config.scale);
+    print!("{}", report::run_table(&ours, &model.joint_names(), &config, &start));
+    println!();
+    beside_the_paper(&ours, correspondences, real, estimated);
     let (name, e) = worst_significant(&ours);
     println!(
-        "ours: worst judged error {} {:.2} %, worst relative error of a parameter carrying ≥ 1 % of a joint's torque \
-         {name} {:.2} %; wall time {wall:.1} s ({:.0}× real time)",
-        worst.0,
-        100.0 * worst.1,
+        "ours: worst relative error of a parameter carrying ≥ 1 % of a joint's torque {name} {:.2} %; wall time \
+         {wall:.1} s ({:.0}× real time)",
         100.0 * e,
         config.duration / wall
     );
@@ -213,33 +205,6 @@ fn run_both<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     Ok(())
 }
 
-/// Our table alone: real, estimated, the paper's accuracy and the judged error, then the worst, the tracking and the
-/// saturation.
-fn short_table<const N: usize>(report: &ConvergenceReport<N>, joints: &[&str; N]) {
-    println!("{:<6} {:>12} {:>12} {:>9} {:>8}", "ours", "real", "estimated", "accuracy", "judged");
-    for p in &report.parameters {
-        println!(
-            "{:<6} {:>12.5} {:>12.5} {:>9} {:>7.2}%",
-            p.name,
-            p.real,
-            p.estimated,
-            percent(p.accuracy_percent),
-            100.0 * p.judged_error
-        );
-    }
-    summary(report, joints);
-}
-
-/// The worst judged error, the tracking errors and the saturation count.
-fn summary<const N: usize>(report: &ConvergenceReport<N>, joints: &[&str; N]) {
-    let (name, worst) = report.worst().unwrap_or(("", 0.0));
-    println!("worst judged error {name} {:.2} %", 100.0 * worst);
-    let max = report.max_tracking_error.iter().zip(joints).map(|(e, j)| format!("{j} {e:.2e}")).collect::<Vec<_>>();
-    let last = report.final_tracking_error.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>();
-    println!("max tracking error: {} (last tenth of the run: {})", max.join(", "), last.join(", "));
-    println!("saturated samples: {}", report.saturated_samples);
-}
-
 /// The 6-DOF PUMA by the paper's multistep procedure: step 1 the arm (the 3-DOF model, whose link 3 carries the
 /// locked wrist) on the 6-DOF plant with the wrist held at 0, step 2 the whole robot from step 1's estimates.
 fn multistep() -> Result<(), Box<dyn std::error::Error>> {
@@ -252,11 +217,8 @@ fn multistep() -> Result<(), Box<dyn std::error::Error>> {
     let started = Instant::now();
     let r = convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &[0.0; 3], &mut |_| {})?;
     let wall = started.elapsed().as_secs_f64();
-    println!("step 1, the arm with the wrist held:");
-    summary(&r.arm, &Puma5603Dof.joint_names());
-    println!("lock map (the arm's 25 base parameters from the robot's 58): fit residual {:.1e}", r.map.residual);
-    println!("step 2, the whole robot from step 1's estimates:");
-    short_table(&r.full, &Puma560.joint_names());
+    let joints = (Puma5603Dof.joint_names(), Puma560.joint_names());
+    print!("{}", report::multistep_table(&r, &joints.0, &joints.1, &arm, &full, &[0.0; 3]));
     let simulated = arm.duration + full.duration;
     println!("wall time {wall:.1} s ({:.0}× real time)\n", simulated / wall);
     Ok(())
@@ -274,25 +236,7 @@ fn payload() -> Result<(), Box<dyn std::error::Error>> {
     let started = Instant::now();
     let r = convergence::run_payload(Puma560, &config, &load, &mut |_| {})?;
     let wall = started.elapsed().as_secs_f64();
-    println!("{:<6} {:>12} {:>12} {:>9} {:>12}", "load", "real", "estimated", "accuracy", "identifiable");
-    for l in &r.load {
-        let accuracy = percent(convergence::accuracy_percent(l.real, l.estimated));
-        let identifiable = if l.identifiable { "yes" } else { "no" };
-        println!("{:<6} {:>12.6} {:>12.6} {:>9} {:>12}", l.name, l.real, l.estimated, accuracy, identifiable);
-    }
-    let tuned = r.tuned.iter().map(|&i| &r.run.parameters[i]);
-    let (name, worst) = tuned.map(|p| (p.name, p.judged_error)).fold(("", 0.0), |a, b| if b.1 > a.1 { b } else { a });
-    println!(
-        "{} base parameters tuned (worst judged error {name} {:.2} %), {} frozen (largest drift {:.1e}); {} \
-         independent load combinations seen",
-        r.tuned.len(),
-        100.0 * worst,
-        r.run.parameters.len() - r.tuned.len(),
-        r.frozen_drift,
-        r.identifiable_combinations
-    );
-    let max = r.run.max_tracking_error.iter().map(|e| format!("{e:.2e}")).collect::<Vec<_>>();
-    println!("max tracking error: {}; saturated samples: {}", max.join(", "), r.run.saturated_samples);
+    print!("{}", report::payload_table(&r, &Puma560.joint_names(), &config, &load, None));
     println!("wall time {wall:.1} s ({:.0}× real time)", config.duration / wall);
     Ok(())
 }

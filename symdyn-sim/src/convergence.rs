@@ -1,7 +1,8 @@
 //! The paper's convergence test of the self-tuning adaptive controller, as a library: the plant with the true base
 //! parameters (drives, current loops, D/A converters, encoders), Slotine–Li control whose estimates start at
 //! `scale` × the true ones, a tuning strategy, and a report of the estimates reached. [`multistep`] and
-//! [`payload`] carry out the paper's procedure for larger robots and for an unknown load.
+//! [`payload`] carry out the paper's procedure for larger robots and for an unknown load; [`report`] prints the
+//! reports as the paper's tables (and as one JSON-ready object).
 //!
 //! A short run (from `tests/convergence.rs`; `tests/release_convergence.rs` runs the full 60 s):
 //!
@@ -40,7 +41,7 @@
 //! 4. **Controller**: [`SlotineLi`] with initial estimates `scale` × the true ones, the strategy (given, or the
 //!    default from the parameter graph, [`Strategy::default_for`]), and the options below.
 //! 5. **Report**: the paper's table (real, estimated, `100·real/estimated`), the judged errors, the largest
-//!    tracking error per joint, the saturated samples, and the log.
+//!    tracking error per joint, the saturated samples, and the log; [`report::run_table`] prints it.
 //!
 //! # The defaults ([`ConvergenceConfig::defaults`]) and what each one is for
 //!
@@ -112,6 +113,7 @@
 mod linear;
 pub mod multistep;
 pub mod payload;
+pub mod report;
 
 pub use multistep::{LockMap, MultistepReport, run_multistep};
 pub use payload::{LoadRow, Payload, PayloadReport, run_payload};

@@ -12,7 +12,7 @@
 
 use symdyn_control::{RobotModel, Strategy};
 
-use super::linear::{Matrix, symmetric_eigen, weighted_minimum_norm};
+use super::linear::{Matrix, null_space, weighted_minimum_norm};
 use super::{ConvergenceConfig, ConvergenceError, ConvergenceReport, run};
 
 /// A rigid load on the last link.
@@ -153,7 +153,7 @@ pub fn run_payload<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     let r: Vec<f64> = tuned.iter().map(|&i| report.parameters[i].estimated - robot[i]).collect();
     // Unweighted on the load's parameters (all in kg, kg m, kg m²); the lengths are below a metre.
     let estimated = least_squares_min_norm(&k_tuned, &r);
-    let (rank, null) = null_space(&k_tuned);
+    let (rank, null) = null_space(&k_tuned, 10);
     let load = (0..10)
         .map(|c| {
             let leak: f64 = null.iter().map(|v| v[c] * v[c]).sum::<f64>();
@@ -176,22 +176,4 @@ pub fn run_payload<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
 fn least_squares_min_norm(k: &Matrix, r: &[f64]) -> Vec<f64> {
     // x = Kᵀ (K Kᵀ)⁺ r is the minimum-norm least-squares solution.
     weighted_minimum_norm(k, r, &[1.0; 10])
-}
-
-/// The rank of `K` (k × 10) and an orthonormal basis of its null space (eigenvectors of `KᵀK` with eigenvalues below
-/// `1e-10` of the largest).
-fn null_space(k: &Matrix) -> (usize, Vec<Vec<f64>>) {
-    let gram: Matrix = (0..10).map(|a| (0..10).map(|b| k.iter().map(|row| row[a] * row[b]).sum()).collect()).collect();
-    let (values, vectors) = symmetric_eigen(&gram);
-    let largest = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let mut null = Vec::new();
-    let mut rank = 0;
-    for (e, value) in values.iter().enumerate() {
-        if *value > 1e-10 * largest {
-            rank += 1;
-        } else {
-            null.push((0..10).map(|i| vectors[i][e]).collect());
-        }
-    }
-    (rank, null)
 }
