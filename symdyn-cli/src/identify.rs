@@ -54,8 +54,8 @@ Examples:
 #[derive(Debug, Clone, clap::Args)]
 #[command(after_long_help = CSV_HELP)]
 pub struct IdentifyArgs {
-    /// The robot: a built-in robot with a compiled model (emps, panda, puma560, puma560_3dof, puma560_urdf, scara).
-    #[arg(value_name = "ROBOT")]
+    /// The robot: a built-in robot with a compiled model (`symdyn identify --help` lists them).
+    #[arg(value_name = "ROBOT", long_help = format!("A built-in robot with a compiled model: {}", models::compiled_list()))]
     pub robot: String,
     /// The measured run (CSV; see below for the columns).
     #[arg(long, value_name = "FILE.csv")]
