@@ -1,6 +1,9 @@
 //! Every generated function of the PUMA 560 and the 7-DOF Panda-geometry arm against the numeric Newton–Euler
 //! recursion (inverse dynamics) and its column-by-column inertia matrix, in the same run.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::{Panda, Puma560};
 use nalgebra::DMatrix;

@@ -3,6 +3,9 @@
 //! with the composite term, gradient and least-squares (its filtered regressor takes seven more regressor
 //! evaluations; the least-squares gain a rank-one update of the `B × B` gain per joint).
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::{Puma560, Scara};
 use std::hint::black_box;

@@ -1,6 +1,9 @@
 //! Criterion benches of ARX estimation: LS, IV and GLS over orders 1..8 (delay 0) on 25,000 closed-loop samples of
 //! the paper's eq. 9 joint model with coloured equation noise.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -3,6 +3,9 @@
 //! differentiation, the parallel-filtered stacked regressor (69 parameters), ordinary and weighted least squares
 //! with the essential-parameter search.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::Panda;
 use rand::{Rng, SeedableRng};

@@ -2,6 +2,9 @@
 //! T_s = 1 ms, each under a PD + gravity controller of this file, on a composite motion cycle. The default RK4
 //! internal step is printed once per robot.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::{Puma5603Dof, Scara};
 use std::hint::black_box;

@@ -3,6 +3,9 @@
 //! backward transfer, numeric finish, final check), and both with their comparison. The model is derived once,
 //! outside the timing.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use symdyn::dynamics::SymbolicModel;
 use symdyn::params::base_parameters;

@@ -1,6 +1,9 @@
 //! Deriving the whole symbolic model (transforms, partial velocities, D_ij, D_ijk, D_i and the Slotine–Li
 //! regressor) from the description text, for the built-in robots.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use symdyn::dynamics::SymbolicModel;
 use symdyn::robot::Robot;

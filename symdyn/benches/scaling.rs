@@ -4,6 +4,9 @@
 //! general geometry and for two published-style 7-DOF URDFs (vendor rounding and residues; general rotations).
 //! Names carry the robot: `gen_chain12`, `params_arm7_vendor`.
 
+// `criterion_group!` declares the group as an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use symdyn::codegen::{CodegenOptions, generate};
 use symdyn::dynamics::NumericModel;
