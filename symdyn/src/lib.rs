@@ -4,6 +4,13 @@
 //! partial velocities as exact sums of terms of the [`expr`] engine; [`dynamics`] derives the inertia matrix
 //! `H = [D_ij]`, the Christoffel terms `D_ijk`, gravity `D_i`, the Coriolis matrix and the Slotine–Li regressor, all
 //! linear in the standard parameters. [`dynamics::rnea`] is an independent numeric Newton–Euler reference.
+//! [`params`] finds the base parameters (closed-form grouping, checked by numeric rank) and the parameter graph;
+//! [`codegen`] emits the base-parameter model as nonrecursive Rust (what `symdyn gen` and `robot_model!` write).
+//!
+//! The modules, bottom up: [`expr`] (polynomials in sines, cosines, states and parameters), [`robot`] (descriptions:
+//! TOML DH tables, URDF, joint locking, validation), [`kinematics`] (frame math, the numeric joint frames, the
+//! symbolic transforms and partial velocities), [`dynamics`], [`params`], [`codegen`]. The types most programs need
+//! are re-exported here.
 //!
 //! ```
 //! use symdyn::dynamics::{SymbolicModel, rnea};
@@ -39,3 +46,9 @@ pub mod kinematics;
 pub mod model;
 pub mod params;
 pub mod robot;
+
+pub use codegen::{CodegenOptions, Generated, generate};
+pub use dynamics::{NumericModel, SymbolicModel};
+pub use params::{BaseParameters, base_parameters};
+pub use robot::{DescriptionError, Robot};
+pub use symdyn_model::RobotModel;

@@ -8,7 +8,6 @@
 //! the base model; the zeros fold away in the graph.
 
 use super::graph::{Graph, Id, Input};
-use crate::expr::{Poly, Var, VarKind};
 use crate::kinematics::joint_frames::JointFrame;
 use crate::params::grouping::{BaseColumnSource, Grouping};
 use crate::robot::{JointKind, ParameterKind, ParameterLayout};
@@ -414,51 +413,6 @@ pub fn composite_inertia(g: &mut Graph, motions: &[JointMotion], params: &LinkPa
         }
     }
     h
-}
-
-/// A polynomial of the symbolic model as a node; `var` gives the node of each variable.
-pub fn poly_node(g: &mut Graph, p: &Poly, var: &mut impl FnMut(&mut Graph, Var) -> Id) -> Id {
-    let mut terms = Vec::with_capacity(p.term_count());
-    for t in p.terms() {
-        let mut prod = g.constant(t.coeff);
-        // Factors in canonical order, so that products with a common prefix share nodes.
-        let mut mono = g.one();
-        for f in &t.mono {
-            let x = var(g, f.var);
-            for _ in 0..f.exp {
-                mono = g.mul(mono, x);
-            }
-        }
-        prod = g.mul(prod, mono);
-        terms.push(prod);
-    }
-    g.sum(&terms)
-}
-
-/// The node of a state variable of the symbolic model (`S_i`, `C_i`, `q_i`, velocities, signs).
-pub fn state_var(g: &mut Graph, v: Var, symbols: &[f64]) -> Id {
-    let i = v.index();
-    match v.kind() {
-        VarKind::Sin => {
-            let q = g.input(Input::Q(i));
-            g.sin(q)
-        }
-        VarKind::Cos => {
-            let q = g.input(Input::Q(i));
-            g.cos(q)
-        }
-        VarKind::Q => g.input(Input::Q(i)),
-        VarKind::Qd => g.input(Input::Qd(i)),
-        VarKind::Qdd => g.input(Input::Qdd(i)),
-        VarKind::Qrd => g.input(Input::Qrd(i)),
-        VarKind::Qrdd => g.input(Input::Qrdd(i)),
-        VarKind::Sign => {
-            let x = g.input(Input::Qrd(i));
-            g.sign(x)
-        }
-        VarKind::Symbol => g.constant(symbols[i]),
-        VarKind::Param => g.input(Input::Pi(i)),
-    }
 }
 
 /// Solves `H x = b` by an unrolled LDLᵀ factorization (`H` symmetric positive definite).

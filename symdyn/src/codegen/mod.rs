@@ -2,10 +2,12 @@
 //!
 //! [`generate`] derives the model, its closed-form base parameters and the joint-frame chain, builds every function
 //! in one hash-consed expression graph ([`graph`]) — Newton–Euler for the inverse dynamics and gravity, composite
-//! rigid bodies for the inertia matrix, the symbolic model's Christoffel terms for the Coriolis matrix, the grouping's
-//! base regressor, the standard → base map, an unrolled LDLᵀ for the forward dynamics — and emits them ([`emit`]) on
-//! fixed-size arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once per
-//! call, common subexpressions are shared across all outputs of a function, and the operation counts are reported.
+//! rigid bodies for the inertia matrix, one Slotine–Li recursion per column for the Coriolis matrix (`q̇_r = e_j`),
+//! the grouping's base regressor, the standard → base map, an unrolled LDLᵀ for the forward dynamics — and emits
+//! them on fixed-size arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once
+//! per call, common subexpressions are shared across all outputs of a function, and the operation counts are
+//! reported. The graph builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the
+//! surface.
 //!
 //! The `symdyn gen` command and the `robot_model!` macro both call [`generate`], so their outputs are the same.
 //!
@@ -20,8 +22,8 @@
 //! pair would share the transport; a factoring pass over the graph (`a·b + a·c → a·(b + c)` for single-use
 //! products) would help every function.
 
-pub mod builders;
-pub mod emit;
+pub(crate) mod builders;
+pub(crate) mod emit;
 pub mod graph;
 
 use std::collections::BTreeMap;

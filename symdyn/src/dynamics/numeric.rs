@@ -5,7 +5,7 @@
 //! coordinates. With the spatial velocity `v_k = (ω, v_O)` of link frame `k` (from `q̇`), the reference velocity
 //! `v_r,k` (from `q̇_r`) and the reference acceleration `a_r,k = X a_r,k−1 + S q̈_r + v_r,k × S q̇_k`, the body force
 //! of link `k` is `f_k = I a_r,k + ½ [v ×* I v_r + I (v × v_r) + v_r ×* I v]` (the Christoffel-consistent form, see
-//! [`slotine_li_newton_euler`](crate::codegen::builders::slotine_li_newton_euler)); `f_k` is linear in the 10
+//! the generator's `slotine_li_newton_euler`); `f_k` is linear in the 10
 //! standard parameters of link `k`, so one recursion gives the 6 × 10 block of every link, and carrying the blocks
 //! down the chain with `X*` and projecting on each joint's motion `S_i` gives the columns. `S` is constant in the
 //! child link's coordinates: for a revolute joint with unit axis `u` through the point `c`, `S = (u, c × u)`; for a

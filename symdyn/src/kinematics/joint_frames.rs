@@ -155,7 +155,7 @@ pub struct JointFrame {
 
 /// The chain of joint frames `J_j` of the grouping, evaluated at the description's geometry: the motion of joint `j`
 /// is `T(J_{j−1} ← J_j(q)) = X_j · Rz(q_j)` (revolute) or `X_j · Tz(q_j)` (prismatic), `J_{−1}` being the base frame.
-/// The closed-form base parameters of [`group_parameters`] are standard parameters of links in these frames, so a
+/// The closed-form base parameters of [`group_parameters`](crate::params::grouping::group_parameters) are standard parameters of links in these frames, so a
 /// Newton–Euler recursion over this chain with those parameters reproduces the model.
 pub fn joint_frame_chain(model: &impl StandardModel, robot: &Robot) -> Vec<JointFrame> {
     let sym = SymbolLookup(&model.symbols().names);

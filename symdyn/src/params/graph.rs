@@ -36,7 +36,7 @@
 //! - [`ParameterGraph::to_text`]: a table `parameter | acts on | phases`, each joint as `τi kind+kind (terms)`, then
 //!   the identification order.
 //! - [`ParameterGraph::to_dot`]: Graphviz, left to right: parameter boxes in one rank, torque nodes `τ1 … τn` in
-//!   another, one edge per (parameter, joint, kind), labelled and coloured by the kind ([`TermKind::colour`]). Node
+//!   another, one edge per (parameter, joint, kind), labelled and coloured by the kind ([`kind_colour`]). Node
 //!   identifiers are `"p:NAME"` and `"j:i"`, quoted and escaped; parameters that act nowhere are dashed grey boxes.
 //! - [`ParameterGraph::to_json`]: one object
 //!   `{"robot": "...", "joints": n, "parameters": [{"name": "...", "column": k, "edges": [{"joint": i,
@@ -460,7 +460,7 @@ impl ParameterGraph {
     }
 
     /// Graphviz DOT, left to right: parameters, then torques `τ1 … τn`; one edge per (parameter, joint, kind),
-    /// labelled by the kind and coloured by [`TermKind::colour`]. Renders with `dot -Tsvg`.
+    /// labelled by the kind and coloured by [`kind_colour`]. Renders with `dot -Tsvg`.
     pub fn to_dot(&self) -> String {
         let pid = |name: &str| dot_quote(&format!("p:{name}"));
         let jid = |j: usize| dot_quote(&format!("j:{j}"));

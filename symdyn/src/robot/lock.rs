@@ -8,9 +8,9 @@
 //! to the base and are dropped.
 //!
 //! The fixed transforms between two moving joints are folded into the geometry of the later one. A DH row cannot
-//! absorb an arbitrary fixed transform, so such a joint becomes a [`JointGeometry::Frame`]; for a standard DH
+//! absorb an arbitrary fixed transform, so such a joint becomes a [`JointGeometry::Frame`](crate::robot::JointGeometry::Frame); for a standard DH
 //! revolute joint the link frame then moves along its x axis by `−a` onto the joint axis (a frame of
-//! [`JointGeometry::Frame`] turns about an axis through its origin), its parameters are shifted accordingly and the
+//! [`JointGeometry::Frame`](crate::robot::JointGeometry::Frame) turns about an axis through its origin), its parameters are shifted accordingly and the
 //! next moving joint becomes a `Frame` too unless `a = 0`. Joints before the first locked joint keep their
 //! geometry, so locking a trailing set of joints (the wrist) changes no DH row. Converted joints lose the symbol
 //! names of their DH entries (their values are kept).

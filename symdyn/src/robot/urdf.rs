@@ -95,7 +95,7 @@
 //! - ``lock position for `j`: no such locked off-chain joint: ignored``.
 //! - ``3 number(s) taken as exact, differing from a multiple of π/2 or from zero only by the rounding of their last
 //!   digits (relative 1e-11): joint `j2` origin rpy[0] -1.57079632679 → −π/2; joint `j4` axis[0] 6.12323e-17 → 0; …``
-//!   (one warning for the whole file, see [`ROUNDING`](super::ROUNDING)); a value farther from the right angle
+//!   (one warning for the whole file, see [`ROUNDING`]); a value farther from the right angle
 //!   (`1.5708`) is used as written.
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
