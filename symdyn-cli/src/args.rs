@@ -47,7 +47,7 @@ impl RobotArgs {
             Robot::load_with(&self.robot, &options).with_context(|| format!("cannot load robot `{}`", self.robot))?;
         for warning in &warnings {
             // `Warning`'s Display already starts with `warning: ` and names the file.
-            eprintln!("{}", single_line(&warning.to_string()));
+            crate::note!("{}", single_line(&warning.to_string()));
         }
         Ok(robot)
     }

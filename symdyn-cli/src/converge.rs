@@ -25,6 +25,7 @@ use symdyn_sim::{Drive, VelocityMeasurement};
 
 use crate::args::{RobotArgs, parse_list};
 use crate::models::{self, ModelVisitor};
+use crate::output::{Outputs, write_atomic};
 use crate::plot::{self, Chart, Line};
 
 /// The image format of `--plot`.
@@ -195,6 +196,12 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         );
     }
     let payload = args.payload.as_deref().map(|p| parse_payload(p, args.payload_inertia.as_deref())).transpose()?;
+    let mut files = Outputs::new().output("--log", args.log.as_deref());
+    if let Some(strategy) = &args.strategy {
+        files = files.input(strategy);
+    }
+    let first_log = args.log.as_deref().filter(|_| args.multistep).map(step1_log);
+    files.output("--log (step 1)", first_log.as_deref()).check()?;
     let robot = RobotArgs { robot: args.robot.clone(), ..RobotArgs::default() }.load()?;
     let strategy_text = match &args.strategy {
         Some(path) => Some((
@@ -229,6 +236,12 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         writeln!(out, "wall time: {elapsed:.1} s ({:.0}× real time)", outcome.simulated_seconds / elapsed)?;
     }
     Ok(())
+}
+
+/// The log of step 1 of `--multistep` beside the `--log` file of step 2: `step1_` before its name.
+fn step1_log(path: &Path) -> PathBuf {
+    let name = path.file_name().map_or_else(|| "log.csv".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!("step1_{name}"))
 }
 
 /// What a run gives the command.
@@ -280,7 +293,7 @@ impl ModelVisitor for Converge<'_> {
             report.with_context(|| format!("the convergence run of `{}` failed", model.name()))?
         };
         if let Some(path) = &self.args.log {
-            report.log.save_csv(path).with_context(|| format!("cannot write --log {}", path.display()))?;
+            write_atomic(path, |w| Ok(report.log.write_csv(w)?))?;
         }
         if let Some(dir) = &self.args.plot {
             let all: Vec<usize> = (0..B).collect();
@@ -318,10 +331,9 @@ fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
         report.context("the multistep run of `puma560` failed")?
     };
     if let Some(path) = &args.log {
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let first = path.with_file_name(format!("step1_{name}"));
-        report.arm.log.save_csv(&first).with_context(|| format!("cannot write --log {}", first.display()))?;
-        report.full.log.save_csv(path).with_context(|| format!("cannot write --log {}", path.display()))?;
+        let first = step1_log(path);
+        write_atomic(&first, |w| Ok(report.arm.log.write_csv(w)?))?;
+        write_atomic(path, |w| Ok(report.full.log.write_csv(w)?))?;
     }
     if let Some(dir) = &args.plot {
         let (arm_all, full_all): (Vec<usize>, Vec<usize>) = ((0..25).collect(), (0..58).collect());
@@ -352,7 +364,7 @@ where
         report.with_context(|| format!("the payload run of `{}` failed", model.name()))?
     };
     if let Some(path) = &args.log {
-        report.run.log.save_csv(path).with_context(|| format!("cannot write --log {}", path.display()))?;
+        write_atomic(path, |w| Ok(report.run.log.write_csv(w)?))?;
     }
     if let Some(dir) = &args.plot {
         draw_figures(dir, "", args.plot_format, &model, &report.run, &report.tuned, config.scale)?;

@@ -6,6 +6,7 @@ use anyhow::{Context, Result};
 use symdyn::codegen::{CodegenOptions, generate, render_file};
 
 use crate::args::RobotArgs;
+use crate::output::{Outputs, write_atomic};
 
 /// Arguments of `symdyn gen`.
 #[derive(Debug, Clone, clap::Args)]
@@ -20,7 +21,7 @@ pub struct GenArgs {
     #[arg(long)]
     pub stats: bool,
     /// With --stats: print exactly one JSON object.
-    #[arg(long)]
+    #[arg(long, requires = "stats")]
     pub json: bool,
     /// The generated type's name (default: the robot's name in CamelCase).
     #[arg(long, value_name = "NAME")]
@@ -32,6 +33,7 @@ pub struct GenArgs {
 
 /// Generates the code and writes it and/or the statistics.
 pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
+    Outputs::new().input(&args.robot.robot).output("--output", args.output.as_deref()).check()?;
     let robot = args.robot.load()?;
     let options = CodegenOptions { type_name: args.type_name.clone(), no_std: args.no_std };
     let generated = generate(&robot, &options).context("cannot generate the model")?;
@@ -39,7 +41,7 @@ pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
     if args.output.is_some() || !args.stats {
         let code = render_file(&generated, &gen_command(args));
         if let Some(path) = &args.output {
-            std::fs::write(path, &code).with_context(|| format!("cannot write {}", path.display()))?;
+            write_atomic(path, |w| Ok(w.write_all(code.as_bytes())?))?;
         } else {
             out.write_all(code.as_bytes())?;
         }

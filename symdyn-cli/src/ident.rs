@@ -130,6 +130,11 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
     if let Some(path) = &args.plot {
         plot::check_path(path)?;
     }
+    let mut files = crate::output::Outputs::new().input(&args.data).output("--plot", args.plot.as_deref());
+    if let Some(validate) = &args.validate {
+        files = files.input(validate);
+    }
+    files.check()?;
     let data = read_data(&args.data, args, args.reference.as_deref())?;
     let validation = match &args.validate {
         Some(path) => Some(read_data(path, args, None)?),
@@ -140,7 +145,7 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
     let samples = data.series.output.len();
     let candidates = methods.len() * (orders.end() - orders.start() + 1) * (delays.end() - delays.start() + 1);
     if !args.json {
-        eprintln!(
+        crate::note!(
             "identifying {}: {} × orders {}..{} × delays {}..{} = {candidates} candidates on {samples} samples …",
             data.path.display(),
             names.join(", "),
@@ -154,7 +159,7 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
     let table = select(&data.series, &methods, orders.clone(), delays.clone(), &SelectOptions::default())
         .with_context(|| format!("{}: cannot identify a model", data.path.display()))?;
     if !args.json {
-        eprintln!("done in {:.2} s", started.elapsed().as_secs_f64());
+        crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
     }
     let Some(row) = table.recommended_row() else {
         bail!("{}: no model could be recommended: {}", data.path.display(), table.reason);
@@ -169,7 +174,7 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
         validation.as_ref().zip(validation_sim.as_ref()).map(|(v, s)| fit_percent(&v.series.output, s));
     let continuous = continuous_of(&model, args.integrator_below);
     if let Err(e) = &continuous {
-        eprintln!("warning: {e:#}");
+        crate::note!("warning: {e:#}");
     }
 
     if let Some(path) = &args.plot {
@@ -201,7 +206,7 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
         );
         plot::draw(path, &title, &panels)?;
         if !args.json {
-            eprintln!("plot written to {}", path.display());
+            crate::note!("plot written to {}", path.display());
         }
     }
 

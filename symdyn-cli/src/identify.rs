@@ -160,6 +160,11 @@ pub fn run(args: &IdentifyArgs, out: &mut impl Write) -> Result<()> {
     if let Some(path) = &args.plot {
         crate::plot::check_path(path)?;
     }
+    let mut files = crate::output::Outputs::new().input(&args.data).output("--plot", args.plot.as_deref());
+    if let Some(validate) = &args.validate {
+        files = files.input(validate);
+    }
+    files.check()?;
     models::visit(&args.robot, Identify { args, out })
 }
 
@@ -302,7 +307,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     };
     let started = Instant::now();
     if !args.json {
-        eprintln!(
+        crate::note!(
             "identifying {}{} from {} …",
             model.name(),
             if args.payload { " payload" } else { "" },
@@ -329,13 +334,13 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
         let id = identify_payload(model, &data, validation.as_ref(), &options)
             .with_context(|| format!("{}: cannot identify a payload of {}", args.data.display(), model.name()))?;
         if !args.json {
-            eprintln!("done in {:.2} s", started.elapsed().as_secs_f64());
+            crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
         }
         if let Some(path) = &args.plot {
             let title = format!("{} with the identified payload: measured and predicted torques", model.name());
             draw(path, &title, model.joint_names().as_slice(), &id.fit, id.validation.as_ref())?;
             if !args.json {
-                eprintln!("plot written to {}", path.display());
+                crate::note!("plot written to {}", path.display());
             }
         }
         let e = &id.payload.estimate;
@@ -409,13 +414,13 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let id = identify(model, &data, validation.as_ref(), &options)
         .with_context(|| format!("{}: cannot identify {}", args.data.display(), model.name()))?;
     if !args.json {
-        eprintln!("done in {:.2} s", started.elapsed().as_secs_f64());
+        crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
     }
     if let Some(path) = &args.plot {
         let title = format!("{}: measured and predicted torques", model.name());
         draw(path, &title, model.joint_names().as_slice(), &id.fit, id.validation.as_ref())?;
         if !args.json {
-            eprintln!("plot written to {}", path.display());
+            crate::note!("plot written to {}", path.display());
         }
     }
     let e = &id.estimate;
@@ -516,7 +521,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
 /// With `--json`: the cutoff chosen and why, as a note on stderr (stdout has only the JSON object).
 fn note_cutoff(p: &Preprocessing, joints: &[&str]) {
     if p.cutoff_choice.reason != CutoffReason::Given {
-        eprintln!("note: low-pass {}", p.cutoff_choice.explanation(joints));
+        crate::note!("note: low-pass {}", p.cutoff_choice.explanation(joints));
     }
 }
 

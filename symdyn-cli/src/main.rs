@@ -1,4 +1,11 @@
 //! The `symdyn` command: robot descriptions in, symbolic dynamic models out.
+//!
+//! Exit codes: 0 success, 1 an error (named on standard error), 2 a usage error (from the argument parser).
+//! Messages go to standard error through [`note!`], which never panics; files are written atomically and never onto
+//! an input ([`output`]).
+
+// Standard error only through `note!`: `eprintln!` panics when standard error cannot be written.
+#![deny(clippy::print_stderr)]
 
 mod args;
 mod converge;
@@ -12,6 +19,7 @@ mod identify;
 mod inspect;
 mod list;
 mod models;
+mod output;
 mod params;
 mod plot;
 
@@ -83,7 +91,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            crate::note!("error: {e:#}");
             ExitCode::FAILURE
         }
     }

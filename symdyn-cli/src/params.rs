@@ -50,7 +50,7 @@ pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
     let inertial = numeric_base_parameters(&rigid_model, &rigid, &BaseOptions::default())
         .context("cannot reduce the rigid-body model")?;
     for note in &base.agreement.notes {
-        eprintln!("warning: {note}; the numeric reduction decides");
+        crate::note!("warning: {note}; the numeric reduction decides");
     }
     let entries = entries(&model, &base);
     if args.json {

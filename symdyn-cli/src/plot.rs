@@ -100,19 +100,23 @@ pub fn draw_charts(path: &Path, title: &str, charts: &[Chart<'_>], columns: usiz
     let rows = charts.len().div_ceil(columns).max(1);
     let size = (640 * columns as u32, 60 + 340 * rows as u32);
     let failed = |e: String| anyhow!("--plot {}: cannot draw: {e}", path.display());
-    match format_of(path)? {
-        Format::Png => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw_charts_on(&root, title, charts, (rows, columns)).map_err(failed)?;
-            root.present().map_err(|e| failed(e.to_string()))?;
+    let format = format_of(path)?;
+    // Drawn into a temporary file beside `path`, renamed over it when complete.
+    crate::output::write_atomic_with(path, |temporary| {
+        match format {
+            Format::Png => {
+                let root = BitMapBackend::new(temporary, size).into_drawing_area();
+                draw_charts_on(&root, title, charts, (rows, columns)).map_err(failed)?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
+            Format::Svg => {
+                let root = SVGBackend::new(temporary, size).into_drawing_area();
+                draw_charts_on(&root, title, charts, (rows, columns)).map_err(failed)?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
         }
-        Format::Svg => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            draw_charts_on(&root, title, charts, (rows, columns)).map_err(failed)?;
-            root.present().map_err(|e| failed(e.to_string()))?;
-        }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// [`draw_charts`] on any backend.
@@ -170,19 +174,23 @@ where
 pub fn draw(path: &Path, title: &str, panels: &[Panel<'_>]) -> Result<()> {
     let size = (COLUMN_WIDTH * panels.len().max(1) as u32, HEIGHT);
     let failed = |e: String| anyhow!("--plot {}: cannot draw: {e}", path.display());
-    match format_of(path)? {
-        Format::Png => {
-            let root = BitMapBackend::new(path, size).into_drawing_area();
-            draw_on(&root, title, panels).map_err(failed)?;
-            root.present().map_err(|e| failed(e.to_string()))?;
+    let format = format_of(path)?;
+    // Drawn into a temporary file beside `path`, renamed over it when complete.
+    crate::output::write_atomic_with(path, |temporary| {
+        match format {
+            Format::Png => {
+                let root = BitMapBackend::new(temporary, size).into_drawing_area();
+                draw_on(&root, title, panels).map_err(failed)?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
+            Format::Svg => {
+                let root = SVGBackend::new(temporary, size).into_drawing_area();
+                draw_on(&root, title, panels).map_err(failed)?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
         }
-        Format::Svg => {
-            let root = SVGBackend::new(path, size).into_drawing_area();
-            draw_on(&root, title, panels).map_err(failed)?;
-            root.present().map_err(|e| failed(e.to_string()))?;
-        }
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Draws the figure on any backend; errors as text (the backends' error types differ).
