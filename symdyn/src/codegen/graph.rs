@@ -295,7 +295,7 @@ impl Graph {
     /// `sign a` with `sign 0 = 0`.
     pub fn sign(&mut self, a: Id) -> Id {
         match self.as_const(a) {
-            Some(c) => self.constant(crate::dynamics::model::sign(c)),
+            Some(c) => self.constant(symdyn_model::sign(c)),
             None => self.intern(Node::Sign(a)),
         }
     }
@@ -437,7 +437,7 @@ impl Graph {
                 Node::Sin(a) => v(a).sin(),
                 Node::Cos(a) => v(a).cos(),
                 Node::Sqrt(a) => v(a).sqrt(),
-                Node::Sign(a) => crate::dynamics::model::sign(v(a)),
+                Node::Sign(a) => symdyn_model::sign(v(a)),
             };
             values.insert(id, value);
         }

@@ -5,9 +5,11 @@ use std::time::Instant;
 
 use super::lagrange::{christoffel_terms, gravity_terms, inertia_terms, packed_index};
 use super::regressor::slotine_li_regressor;
+use super::standard::{ModelError, StandardModel, check_joint_vector, names_of};
 use crate::expr::{Env, LinExpr, Names, VarKind};
-use crate::kinematics::{self, KinematicsError, SymbolTable};
+use crate::kinematics::{self, SymbolTable};
 use crate::robot::{JointKind, ParameterKind, ParameterLayout, Robot};
+use symdyn_model::sign;
 
 /// The symbolic dynamic model of a robot, linear in its standard parameters.
 ///
@@ -33,42 +35,6 @@ pub struct SymbolicModel {
     pub gravity: Vec<LinExpr>,
     /// Rows of the Slotine–Li regressor `Y` over the standard parameters.
     pub regressor: Vec<LinExpr>,
-}
-
-/// Errors of the derivation and evaluation.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ModelError {
-    /// The kinematics failed.
-    #[error(transparent)]
-    Kinematics(#[from] KinematicsError),
-    /// A state vector has the wrong length.
-    #[error("`{name}` has {got} entries, the robot has {want} joints")]
-    Length {
-        /// Which vector (`q`, `qd`, …).
-        name: &'static str,
-        /// Its length.
-        got: usize,
-        /// The number of joints.
-        want: usize,
-    },
-    /// A parameter vector has the wrong length.
-    #[error("parameter vector has {got} entries, the model has {want} standard parameters")]
-    ParameterLength {
-        /// Its length.
-        got: usize,
-        /// The model's number of parameters.
-        want: usize,
-    },
-    /// A state entry is NaN or infinite.
-    #[error("`{name}[{index}]` is not finite ({value})")]
-    NotFinite {
-        /// Which vector.
-        name: &'static str,
-        /// 1-based joint number.
-        index: usize,
-        /// The value.
-        value: f64,
-    },
 }
 
 /// Time spent in each stage of a derivation.
@@ -278,26 +244,7 @@ impl SymbolicModel {
     }
 }
 
-/// Names for printing a model: its geometric symbols and standard parameters.
-pub(crate) fn names_of(symbols: &SymbolTable, layout: &ParameterLayout) -> Names {
-    Names { symbols: symbols.names.clone(), params: layout.parameters.iter().map(|p| p.name.clone()).collect() }
-}
-
-/// A joint vector `name` has one finite entry per joint.
-pub(crate) fn check_joint_vector(name: &'static str, v: &[f64], dof: usize) -> Result<(), ModelError> {
-    if v.len() != dof {
-        return Err(ModelError::Length { name, got: v.len(), want: dof });
-    }
-    if let Some((i, &x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(ModelError::NotFinite { name, index: i + 1, value: x });
-    }
-    Ok(())
-}
-
-/// `sign(x)` with `sign(0) = 0` (one definition, in the runtime crate).
-pub use symdyn_model::sign;
-
-impl super::numeric::StandardModel for SymbolicModel {
+impl StandardModel for SymbolicModel {
     fn name(&self) -> &str {
         &self.name
     }

@@ -18,28 +18,10 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-use super::ModelError;
+use super::standard::{ModelError, StandardModel};
 use crate::kinematics::symbolic::{SymbolTable, symbol_table};
 use crate::kinematics::{joint_axis_in_parent, joint_transform};
 use crate::robot::{JointGeometry, JointKind, ParameterKind, ParameterLayout, Robot};
-
-/// What the base-parameter computations need of a model linear in its standard parameters.
-pub trait StandardModel {
-    /// Robot name.
-    fn name(&self) -> &str;
-    /// Number of joints.
-    fn dof(&self) -> usize;
-    /// The standard parameter vector's layout.
-    fn layout(&self) -> &ParameterLayout;
-    /// The description's standard parameter values.
-    fn parameters(&self) -> &[f64];
-    /// The geometric symbols (named lengths and gravity entries) with their values.
-    fn symbols(&self) -> &SymbolTable;
-    /// The Slotine–Li regressor over the standard parameters at every state `[q, q̇, q̇_r, q̈_r]`, stacked: rows
-    /// `s·n .. s·n + n` belong to state `s`, one column per standard parameter. `symbols` replaces the values of the
-    /// geometric symbols (same order as [`StandardModel::symbols`]); `None` keeps the description's.
-    fn stacked_regressor(&self, states: &[[Vec<f64>; 4]], symbols: Option<&[f64]>) -> Result<DMatrix<f64>, ModelError>;
-}
 
 /// The model of a robot evaluated numerically (see the module docs).
 #[derive(Debug, Clone)]
@@ -115,7 +97,7 @@ impl NumericModel {
 
     /// Names for printing: the geometric symbols and the standard parameters.
     pub fn names(&self) -> crate::expr::Names {
-        super::model::names_of(&self.symbols, &self.layout)
+        super::standard::names_of(&self.symbols, &self.layout)
     }
 
     /// The description with the geometric symbols set to `values` (order of [`NumericModel::symbols`]).
@@ -140,7 +122,7 @@ impl NumericModel {
     }
 
     fn check(&self, name: &'static str, v: &[f64]) -> Result<(), ModelError> {
-        super::model::check_joint_vector(name, v, self.dof())
+        super::standard::check_joint_vector(name, v, self.dof())
     }
 
     /// The Slotine–Li regressor `Y(q, q̇, q̇_r, q̈_r)` over the standard parameters: `n` rows of
@@ -372,7 +354,7 @@ impl NumericModel {
             }
         }
         for (i, columns) in self.drive_columns.iter().enumerate() {
-            let values = [qrdd[i], qrd[i], super::model::sign(qrd[i]), 1.0];
+            let values = [qrdd[i], qrd[i], symdyn_model::sign(qrd[i]), 1.0];
             for (column, x) in columns.iter().zip(values) {
                 if let Some(k) = column {
                     out[i * p + k] = x;

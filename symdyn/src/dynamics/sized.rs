@@ -209,7 +209,7 @@ impl BoundedModel {
 
     /// Names for printing: the geometric symbols and the standard parameters.
     pub fn names(&self) -> Names {
-        super::model::names_of(&self.symbols, &self.layout)
+        super::standard::names_of(&self.symbols, &self.layout)
     }
 
     /// `D_ij`; `None` when the inertia terms were not derived.

@@ -2,8 +2,9 @@
 //! the base frame, and a joint's transform rewritten as a general frame (what locking a joint folds into the next).
 //! Exact (0, ±1) where the description's angles are multiples of π/2.
 
+use super::transform::exact_sin_cos;
 use super::transform::{Transform, axis_rotation};
-use crate::robot::{DhConvention, Joint, JointGeometry, JointKind, Robot, exact_sin_cos};
+use crate::robot::{DhConvention, Joint, JointGeometry, JointKind, Robot};
 
 /// The numeric transform from the previous link frame to link frame `i` at joint position `q`.
 pub fn joint_transform(robot: &Robot, i: usize, q: f64) -> Transform {

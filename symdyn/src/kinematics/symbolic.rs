@@ -1,8 +1,9 @@
 //! Symbolic link transforms and the partial (angular) velocities of every link frame (the paper's Appendix 2:
 //! `ˢt_{i−1}`, `ˢd_{i−1}`), as exact polynomials in `S_i`, `C_i`, sliding `q_i` and the geometric symbols.
 
+use super::transform::exact_sin_cos;
 use crate::expr::{Poly, Var};
-use crate::robot::{DhConvention, Geom, JointGeometry, JointKind, Robot, exact_sin_cos};
+use crate::robot::{DhConvention, Geom, JointGeometry, JointKind, Robot};
 
 /// A 3-vector of polynomials.
 pub type Vec3 = [Poly; 3];

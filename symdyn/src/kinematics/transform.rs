@@ -1,8 +1,58 @@
 //! Rigid transforms with numeric entries and the elementary frames every description is built from: rotations
 //! about x and z, translations, rotations about an arbitrary axis, and a frame with a given z axis. Exact (0, ±1)
-//! where the angles are multiples of π/2 ([`exact_sin_cos`]).
+//! where the angles are multiples of π/2 ([`exact_sin_cos`]), with the rounding a published number is read with
+//! ([`ROUNDING`]).
 
-use crate::robot::exact_sin_cos;
+/// The relative rounding below which a published number is taken as exact: an angle within `ROUNDING · max(1, |kπ/2|)`
+/// of a multiple `kπ/2` of a right angle is that multiple, a vector component within `ROUNDING` of the vector's length
+/// is zero.
+///
+/// Why this size: vendors write right angles to 12 significant digits or fewer (`1.57079632679` is off by
+/// 4.9·10⁻¹² from π/2) and leave residues such as `6.12323e-17` (the cosine of π/2 in doubles); a number written to
+/// fewer digits (`1.5708`, off by 3.7·10⁻⁶) is a different angle and is used as written. Taking such values as exact
+/// changes the model by a small multiple of `ROUNDING` relative: against Pinocchio reading the same files as written
+/// (`tests/independent/against_pinocchio.py`) the largest difference is 9·10⁻¹¹ of the largest torque, on a 7-joint
+/// Baxter arm with seven such right angles.
+pub const ROUNDING: f64 = 1e-11;
+
+/// The multiple of π/2 within [`ROUNDING`] (relative) of `angle`, if any.
+pub(crate) fn snap_angle(angle: f64) -> Option<f64> {
+    let k = (angle / std::f64::consts::FRAC_PI_2).round();
+    let exact = k * std::f64::consts::FRAC_PI_2;
+    ((angle - exact).abs() <= ROUNDING * exact.abs().max(1.0)).then_some(exact)
+}
+
+/// `kπ/2` as text.
+pub(crate) fn quarter_turns(exact: f64) -> String {
+    let k = (exact / std::f64::consts::FRAC_PI_2).round() as i64;
+    match k {
+        0 => "0".into(),
+        1 => "π/2".into(),
+        -1 => "−π/2".into(),
+        2 => "π".into(),
+        -2 => "−π".into(),
+        k if k % 2 == 0 => format!("{}π", k / 2),
+        k => format!("{k}π/2"),
+    }
+}
+
+/// Sine and cosine of an angle, exact (0, ±1) when the angle is a multiple of π/2 to within [`ROUNDING`]
+/// (relative to the multiple, at least 1).
+///
+/// Description angles such as α = π/2 then give exact zeros, so that the symbolic model has no spurious
+/// 6e-17 terms.
+pub fn exact_sin_cos(angle: f64) -> (f64, f64) {
+    if let Some(exact) = snap_angle(angle) {
+        match ((exact / std::f64::consts::FRAC_PI_2).round() as i64).rem_euclid(4) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }
+    } else {
+        angle.sin_cos()
+    }
+}
 
 /// A 3×3 rotation matrix, row-major.
 pub type Rotation = [[f64; 3]; 3];

@@ -6,7 +6,7 @@
 
 use nalgebra::DMatrix;
 
-use super::base_params::BaseError;
+use super::error::BaseError;
 use crate::dynamics::StandardModel;
 use crate::expr::{Env, Poly, VarKind};
 

@@ -18,6 +18,7 @@
 
 pub mod base_params;
 pub mod base_regressor;
+pub mod error;
 pub mod graph;
 pub mod grouping;
 

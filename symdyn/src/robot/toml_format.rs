@@ -370,7 +370,7 @@ fn build_joint(
     // A number that is a right angle up to the rounding of its last digits enters the model as exact: say so.
     for (name, spec) in [("alpha", Some(&js.alpha)), ("theta", js.theta.as_ref())] {
         if let Some(GeomSpec::Number(v)) = spec
-            && let Some(exact) = super::snap_angle(*v).filter(|e| e != v)
+            && let Some(exact) = crate::kinematics::transform::snap_angle(*v).filter(|e| e != v)
         {
             warnings.push(Warning {
                 file: ctx.file.to_string(),
@@ -379,8 +379,8 @@ fn build_joint(
                      last digits, relative {:e})",
                     ctx.joint,
                     ctx.joint_name,
-                    super::quarter_turns(exact),
-                    super::ROUNDING
+                    crate::kinematics::transform::quarter_turns(exact),
+                    crate::kinematics::transform::ROUNDING
                 ),
             });
         }
@@ -602,7 +602,7 @@ fn is_identifier(s: &str) -> bool {
 
 /// Reads `[±]number`, `[±]number deg` (angles only) or `[±][k[*]]pi[/n]`; spaces are ignored.
 ///
-/// `pi/2` evaluates to exactly `FRAC_PI_2` (and `90deg` to the same), so [`super::exact_sin_cos`] sees exact
+/// `pi/2` evaluates to exactly `FRAC_PI_2` (and `90deg` to the same), so [`exact_sin_cos`](crate::kinematics::transform::exact_sin_cos) sees exact
 /// multiples of π/2.
 fn parse_expr(text: &str, q: Quantity) -> Option<f64> {
     let t: String = text.chars().filter(|c| !c.is_whitespace()).collect::<String>().to_ascii_lowercase();

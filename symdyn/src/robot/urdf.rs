@@ -103,10 +103,10 @@ use std::f64::consts::PI;
 
 use super::urdf_prefilter;
 use super::{
-    DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, ROUNDING, Robot,
-    StandardInertia, Transform, Warning, exact_sin_cos, quarter_turns, snap_angle,
+    DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot, StandardInertia,
+    Transform, Warning,
 };
-use crate::kinematics::transform::axis_rotation;
+use crate::kinematics::transform::{ROUNDING, axis_rotation, exact_sin_cos, quarter_turns, snap_angle};
 use urdf_rs::JointType;
 
 /// What to do with links that hang off the chain through movable joints (a gripper's fingers).
