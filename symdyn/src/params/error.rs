@@ -73,7 +73,7 @@ pub enum BaseError {
     ResidualTooLarge {
         /// The relative residual.
         residual: f64,
-        /// The limit ([`RESIDUAL_LIMIT`]).
+        /// The limit ([`RESIDUAL_LIMIT`](super::base_params::RESIDUAL_LIMIT)).
         limit: f64,
     },
     /// The SVD did not converge.
