@@ -20,7 +20,9 @@ use generated::{Puma560, Puma5603Dof};
 use symdyn_control::Strategy;
 use symdyn_model::RobotModel;
 use symdyn_sim::convergence::report::{JsonReport, multistep_table, payload_table, run_table};
-use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceReport, MultistepReport, Payload};
+use symdyn_sim::convergence::{
+    self, ConvergenceConfig, ConvergenceError, ConvergenceReport, MultistepReport, Payload,
+};
 use symdyn_sim::{Drive, VelocityMeasurement};
 
 use crate::args::{RobotArgs, parse_list};
@@ -128,8 +130,8 @@ fn positive(text: &str) -> Result<f64, String> {
     }
 }
 
-/// The load of `--payload MASS[,CX,CY,CZ]` and `--payload-inertia IXX,IXY,IXZ,IYY,IYZ,IZZ`; every error names the
-/// flag.
+/// The load of `--payload MASS[,CX,CY,CZ]` and `--payload-inertia IXX,IXY,IXZ,IYY,IYZ,IZZ`, checked by
+/// [`Payload::validate`]; every error names the flag.
 fn parse_payload(payload: &str, inertia: Option<&str>) -> Result<Payload> {
     let values = parse_list("--payload", payload)?;
     let (mass, com) = match values.as_slice() {
@@ -140,14 +142,8 @@ fn parse_payload(payload: &str, inertia: Option<&str>) -> Result<Payload> {
             other.len()
         ),
     };
-    if mass <= 0.0 {
-        bail!("--payload: the mass must be positive (kg), got {mass}");
-    }
-    let inertia = match inertia {
-        None => {
-            let i = 0.4 * mass * PAYLOAD_SPHERE_RADIUS * PAYLOAD_SPHERE_RADIUS;
-            [i, i, i, 0.0, 0.0, 0.0]
-        }
+    let load = match inertia {
+        None => Payload::sphere(mass, com, PAYLOAD_SPHERE_RADIUS),
         Some(text) => {
             let v = parse_list("--payload-inertia", text)?;
             let [ixx, ixy, ixz, iyy, iyz, izz] = v.as_slice().try_into().map_err(|_| {
@@ -156,33 +152,37 @@ fn parse_payload(payload: &str, inertia: Option<&str>) -> Result<Payload> {
                     v.len()
                 )
             })?;
-            // A body's inertia about its centre of mass is I = tr(Σ)·1 − Σ with Σ = ∫ r rᵀ dm positive
-            // semi-definite; so Σ = tr(I)/2·1 − I must be, which also gives I ⪰ 0 and the triangle inequalities.
-            let half = 0.5 * (ixx + iyy + izz);
-            let (sxx, syy, szz) = (half - ixx, half - iyy, half - izz);
-            let (sxy, sxz, syz) = (-ixy, -ixz, -iyz);
-            // The leading and other principal minors of Σ, each with its degree (for a tolerance of its size).
-            let minors = [
-                (sxx, 1),
-                (syy, 1),
-                (szz, 1),
-                (sxx * syy - sxy * sxy, 2),
-                (sxx * szz - sxz * sxz, 2),
-                (syy * szz - syz * syz, 2),
-                (sxx * (syy * szz - syz * syz) - sxy * (sxy * szz - syz * sxz) + sxz * (sxy * syz - syy * sxz), 3),
-            ];
-            let size = half.abs().max(f64::MIN_POSITIVE);
-            let negative = minors.iter().any(|&(m, degree)| m < -1e-12 * size.powi(degree));
-            if negative {
-                bail!(
-                    "--payload-inertia {text} is not the inertia of a body about its centre of mass: it must be \
-                     positive semi-definite with each principal moment at most the sum of the other two"
-                );
-            }
-            [ixx, iyy, izz, ixy, ixz, iyz]
+            Payload { mass, com, inertia: [ixx, iyy, izz, ixy, ixz, iyz] }
         }
     };
-    Ok(Payload { mass, com, inertia })
+    load.validate().map_err(|e| explain(e, None))?;
+    Ok(load)
+}
+
+/// A library error with the options it is about: a setting's error names its option (`--ts`, `--scale`, …), a
+/// failed run says which (`run`: "the convergence run of `scara`").
+fn explain(e: ConvergenceError, run: Option<&str>) -> anyhow::Error {
+    let option = match &e {
+        ConvergenceError::BadSetting { setting, .. } => match *setting {
+            "sample_period" => Some("--ts"),
+            "scale" => Some("--scale"),
+            "duration" => Some("--duration"),
+            "velocity.cutoff" => Some("--velocity-cutoff"),
+            _ => None,
+        },
+        ConvergenceError::PeriodLongerThanRun { .. } | ConvergenceError::TooLarge { .. } => {
+            Some("--ts and --duration")
+        }
+        ConvergenceError::PeriodTooLong { .. } => Some("--ts"),
+        ConvergenceError::BadPayload { what: "inertia", .. } => Some("--payload-inertia"),
+        ConvergenceError::BadPayload { .. } => Some("--payload"),
+        _ => None,
+    };
+    match (option, run) {
+        (Some(option), _) => anyhow::anyhow!("{option}: {e}"),
+        (None, Some(run)) => anyhow::anyhow!("{run} failed: {e}"),
+        (None, None) => anyhow::anyhow!("{e}"),
+    }
 }
 
 /// Runs `symdyn converge`.
@@ -211,7 +211,9 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         None => None,
     };
     if let Some(dir) = &args.plot {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create --plot directory {}", dir.display()))?;
+        if dir.exists() && !dir.is_dir() {
+            bail!("--plot {} is a file; give a directory (created if missing) for the figures", dir.display());
+        }
     }
     // Gear ratios from the description where it gives them, else the sizing rule's default for the joint's speed.
     let gear: Vec<f64> = robot
@@ -234,6 +236,14 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
     } else {
         write!(out, "{}", outcome.text)?;
         writeln!(out, "wall time: {elapsed:.1} s ({:.0}× real time)", outcome.simulated_seconds / elapsed)?;
+    }
+    Ok(())
+}
+
+/// Creates the `--plot` directory (once every setting has been checked).
+fn create_plot_dir(args: &ConvergeArgs) -> Result<()> {
+    if let Some(dir) = &args.plot {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create --plot directory {}", dir.display()))?;
     }
     Ok(())
 }
@@ -278,10 +288,20 @@ impl ModelVisitor for Converge<'_> {
         if let Some(duration) = self.args.duration {
             config.duration = duration;
         }
+        config.check(&model).map_err(|e| explain(e, None))?;
         if let Some((file, text)) = &self.strategy_text {
-            let strategy = Strategy::for_model(text, &model).with_context(|| format!("--strategy {file}"))?;
+            let strategy =
+                Strategy::for_model(text, &model).map_err(|e| anyhow::anyhow!("--strategy {file}: {e}"))?;
+            for (stage, at) in strategy.stages_after(config.duration) {
+                crate::note!(
+                    "warning: --strategy {file}: {stage} is at t = {at} s, after the end of the run ({} s); it never \
+                     applies",
+                    config.duration
+                );
+            }
             config.strategy = Some(strategy);
         }
+        create_plot_dir(self.args)?;
         if let Some(payload) = &self.payload {
             return payload_run(self.args, model, &config, payload);
         }
@@ -290,7 +310,8 @@ impl ModelVisitor for Converge<'_> {
             let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
             let report = convergence::run(model.clone(), &config, &mut progress);
             bar.finish_and_clear();
-            report.with_context(|| format!("the convergence run of `{}` failed", model.name()))?
+            let run = format!("the convergence run of `{}`", model.name());
+            report.map_err(|e| explain(e, Some(&run)))?
         };
         if let Some(path) = &self.args.log {
             write_atomic(path, |w| Ok(report.log.write_csv(w)?))?;
@@ -323,12 +344,15 @@ fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
     if let Some(duration) = args.duration {
         (arm.duration, full.duration) = (duration, duration);
     }
+    arm.check(&Puma5603Dof).map_err(|e| explain(e, None))?;
+    full.check(&Puma560).map_err(|e| explain(e, None))?;
+    create_plot_dir(args)?;
     let report: MultistepReport<3, 25, 6, 58> = {
         let bar = progress_bar(arm.duration + full.duration, args.json);
         let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
         let report = convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &MULTISTEP_WRIST, &mut progress);
         bar.finish_and_clear();
-        report.context("the multistep run of `puma560` failed")?
+        report.map_err(|e| explain(e, Some("the multistep run of `puma560`")))?
     };
     if let Some(path) = &args.log {
         let first = step1_log(path);
@@ -361,7 +385,8 @@ where
         let mut progress = |fraction: f64| bar.set_position((fraction * 1000.0).round() as u64);
         let report = convergence::run_payload(model.clone(), config, payload, &mut progress);
         bar.finish_and_clear();
-        report.with_context(|| format!("the payload run of `{}` failed", model.name()))?
+        let run = format!("the payload run of `{}`", model.name());
+        report.map_err(|e| explain(e, Some(&run)))?
     };
     if let Some(path) = &args.log {
         write_atomic(path, |w| Ok(report.run.log.write_csv(w)?))?;
@@ -514,7 +539,7 @@ mod tests {
         // Principal moments (0.25, 0.1, 0.1) break 0.25 ≤ 0.1 + 0.1; a negative one breaks semi-definiteness.
         for bad in ["0.25,0,0,0.1,0,0.1", "-0.01,0,0,0.1,0,0.1", "0.1,0.2,0,0.1,0,0.1"] {
             let e = parse_payload("1", Some(bad)).expect_err(bad).to_string();
-            assert!(e.contains("--payload-inertia") && e.contains("not the inertia of a body"), "{bad}: {e}");
+            assert!(e.contains("--payload-inertia: ") && e.contains("the inertia of a body"), "{bad}: {e}");
         }
     }
 
@@ -525,8 +550,9 @@ mod tests {
         assert_eq!(load.inertia, [want, want, want, 0.0, 0.0, 0.0], "got {:?}", load.inertia);
         assert_eq!(load.com, [0.0; 3]);
         for (text, words) in [
-            ("0", "the mass must be positive"),
-            ("-2", "the mass must be positive"),
+            ("0", "the payload's mass is 0; it must be a positive number of kg"),
+            ("-2", "the payload's mass is -2; it must be a positive number of kg"),
+            ("1,3,0,0", "the payload's distance of the centre of mass from the last link's frame is 3"),
             ("1,2", "--payload has 2 values"),
             ("1,0,0,inf", "is not a finite number (entry 4)"),
         ] {

@@ -176,7 +176,7 @@ fn bad_files_name_the_problem_and_its_line() {
         matches!(&err, StrategyError::UnknownGroup { name, stage, .. } if name == "link5" && stage == "stage 1"),
         "got {err}"
     );
-    assert_eq!(err.to_string(), "6:11: stage 1 names group \"link5\", which is not defined in [groups]");
+    assert_eq!(err.to_string(), "line 6, column 11: stage 1 names group \"link5\", which is not defined in [groups]");
 
     let err = error_of("[groups]\nlink4 = [\"ZZ4\",\n  \"ZZ9\"]\n", 3);
     assert!(

@@ -127,7 +127,9 @@ use symdyn_control::{
 
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
-use crate::simulation::{Actuation, SimError, Simulation, VelocityMeasurement};
+use crate::simulation::{
+    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, RunBudget, RunSize, SimError, Simulation, VelocityMeasurement,
+};
 
 /// Which reference motion the test runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -204,13 +206,18 @@ pub struct ConvergenceConfig<const N: usize, const B: usize> {
     pub initial_estimates: Option<[f64; B]>,
     /// Seed of the parameter graph's random states (the default strategy).
     pub seed: u64,
+    /// The largest run [`run`] starts (checked before any work, see [`ConvergenceConfig::check`]).
+    pub budget: RunBudget,
 }
 
 /// A configuration that cannot run, naming the setting.
+///
+/// The variants that wrap another crate's error show it after their own words and do not report it again as their
+/// [`std::error::Error::source`], so that a chain of contexts says each thing once.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConvergenceError {
     /// A setting is out of range.
-    #[error("convergence setting {setting} is {value}; it must be {requirement}")]
+    #[error("convergence setting {setting} is {value:?}; it must be {requirement}")]
     BadSetting {
         /// The setting, e.g. `scale` or `motion.fraction`.
         setting: &'static str,
@@ -219,22 +226,105 @@ pub enum ConvergenceError {
         /// What it must be.
         requirement: &'static str,
     },
+    /// The sampling period is longer than the run: not one interval would be controlled.
+    #[error("the sampling period {sample_period:?} s is longer than the run ({duration:?} s)")]
+    PeriodLongerThanRun {
+        /// The sampling period (s).
+        sample_period: f64,
+        /// The duration (s).
+        duration: f64,
+    },
+    /// The sampling period is too long for the reference motion: fewer than [`SAMPLES_PER_PERIOD`] samples per
+    /// period of its fastest harmonic.
+    #[error(
+        "the sampling period {sample_period:?} s is too long for the reference motion, whose fastest harmonic is \
+         {frequency:?} Hz: at most {max:?} s gives {SAMPLES_PER_PERIOD} samples per period"
+    )]
+    PeriodTooLong {
+        /// The sampling period (s).
+        sample_period: f64,
+        /// The motion's highest frequency (Hz).
+        frequency: f64,
+        /// The longest period allowed (s).
+        max: f64,
+    },
+    /// The run is larger than [`ConvergenceConfig::budget`]: its log would not fit the memory allowed, or its
+    /// integration steps would not end in a reasonable time.
+    #[error(
+        "a run of {duration:?} s sampled every {sample_period:?} s needs {size}, about {} of computing; the limit is {}",
+        wall_time(*.estimated_seconds),
+        budget.describe_exceeded(size)
+    )]
+    TooLarge {
+        /// The sampling period (s).
+        sample_period: f64,
+        /// The duration (s).
+        duration: f64,
+        /// What the run would need.
+        size: RunSize,
+        /// What it may need.
+        budget: RunBudget,
+        /// The estimated wall time (s), from the measured cost of the model's functions on this machine.
+        estimated_seconds: f64,
+    },
+    /// The payload is not a body that the run can carry.
+    #[error("the payload's {what} is {value:?}; it must be {requirement}")]
+    BadPayload {
+        /// `mass`, `centre of mass`, `inertia`, …
+        what: &'static str,
+        /// The value given (the worst entry).
+        value: f64,
+        /// What it must be.
+        requirement: String,
+    },
     /// The reference motion cannot be built within the joint limits.
     #[error("the reference motion: {0}")]
-    Trajectory(#[from] TrajectoryError),
+    Trajectory(TrajectoryError),
     /// The drives cannot be sized.
     #[error("sizing the drives: {0}")]
-    Drive(#[from] DriveError),
+    Drive(DriveError),
     /// The controller's settings do not fit the model.
     #[error("the controller: {0}")]
-    Control(#[from] ControlError),
+    Control(ControlError),
     /// The default strategy cannot be derived.
     #[error("the default strategy: {0}")]
-    Strategy(#[from] StrategyError),
+    Strategy(StrategyError),
     /// The simulation failed (diverged, or a bad setting).
-    #[error("the simulation: {0}")]
-    Sim(#[from] SimError),
+    #[error("{0}")]
+    Sim(SimError),
 }
+
+/// Each wrapped error converts into its variant; none is kept as a `source` (its text is in the message).
+macro_rules! wrap {
+    ($($from:ty => $variant:ident),* $(,)?) => {
+        $(impl From<$from> for ConvergenceError {
+            fn from(e: $from) -> Self {
+                ConvergenceError::$variant(e)
+            }
+        })*
+    };
+}
+wrap!(TrajectoryError => Trajectory, DriveError => Drive, ControlError => Control, StrategyError => Strategy,
+    SimError => Sim);
+
+/// A wall time for people: `40 ms`, `12 s`, `3.5 min`, `2.1 h`, `4.0 days`, `3.2e4 years`.
+pub fn wall_time(seconds: f64) -> String {
+    match seconds {
+        s if !s.is_finite() => "an unknown time".to_string(),
+        s if s < 1.0 => format!("{:.0} ms", s * 1e3),
+        s if s < 120.0 => format!("{s:.0} s"),
+        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
+        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
+        s if s < 3.2e7 => format!("{:.1} days", s / 86_400.0),
+        s => format!("{:.1e} years", s / 3.156e7),
+    }
+}
+
+/// The fewest samples per period of the reference motion's fastest harmonic (a Fourier motion).
+pub const SAMPLES_PER_PERIOD: f64 = 10.0;
+
+/// The scales of the initial estimates a run accepts (the paper's is 5).
+pub const SCALE_RANGE: [f64; 2] = [1e-3, 1e3];
 
 /// One row of the paper-style table.
 #[derive(Debug, Clone, PartialEq)]
@@ -336,6 +426,7 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             true_parameters: None,
             initial_estimates: None,
             seed: 1,
+            budget: RunBudget::default(),
         }
     }
 
@@ -356,17 +447,53 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
         Ok(())
     }
 
+    /// The size of the run: its samples, integration steps and log (the simulator's default integrator for the
+    /// actuation).
+    pub fn run_size(&self) -> RunSize {
+        let bound = if self.ideal_actuators { DEFAULT_IDEAL_STEP } else { DEFAULT_DRIVE_STEP };
+        let steps = (self.sample_period / bound).ceil();
+        let steps = if steps.is_finite() && steps >= 1.0 { steps as u64 } else { 1 };
+        RunSize::of::<N>(self.sample_period, self.duration, steps, B)
+    }
+
+    /// Checks every setting before a run, without running anything: the ranges of the numbers, the sampling
+    /// period against the run and the motion, and the run's size against [`ConvergenceConfig::budget`] (the error
+    /// estimates the wall time from the measured cost of `model`'s functions).
+    ///
+    /// # Errors
+    /// The first setting that cannot run.
+    pub fn check<M: RobotModel<N, B>>(&self, model: &M) -> Result<RunSize, ConvergenceError> {
+        self.validate()?;
+        let size = self.run_size();
+        if !self.budget.admits(&size) {
+            return Err(ConvergenceError::TooLarge {
+                sample_period: self.sample_period,
+                duration: self.duration,
+                size,
+                budget: self.budget,
+                estimated_seconds: estimate_wall_seconds(model, &size),
+            });
+        }
+        Ok(size)
+    }
+
     fn validate(&self) -> Result<(), ConvergenceError> {
         let bad = |setting, value, requirement| Err(ConvergenceError::BadSetting { setting, value, requirement });
         let positive = "positive and finite";
         if !(self.sample_period.is_finite() && self.sample_period > 0.0) {
             return bad("sample_period", self.sample_period, positive);
         }
-        if !(self.scale.is_finite() && self.scale > 0.0) {
-            return bad("scale", self.scale, positive);
+        if !(self.scale.is_finite() && self.scale >= SCALE_RANGE[0] && self.scale <= SCALE_RANGE[1]) {
+            return bad("scale", self.scale, "in [0.001, 1000]");
         }
         if !(self.duration.is_finite() && self.duration > 0.0) {
             return bad("duration", self.duration, positive);
+        }
+        if self.sample_period > self.duration {
+            return Err(ConvergenceError::PeriodLongerThanRun {
+                sample_period: self.sample_period,
+                duration: self.duration,
+            });
         }
         if !(self.drive_margin.is_finite() && self.drive_margin >= 1.0) {
             return bad("drive_margin", self.drive_margin, "at least 1 and finite");
@@ -380,8 +507,54 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
         if self.motion.harmonics == 0 {
             return bad("motion.harmonics", 0.0, "at least 1");
         }
+        if self.motion.harmonics > 1000 {
+            return bad("motion.harmonics", self.motion.harmonics as f64, "at most 1000");
+        }
         if !(self.motion.dwell.is_finite() && self.motion.dwell >= 0.0) {
             return bad("motion.dwell", self.motion.dwell, "non-negative and finite");
+        }
+        // The acceleration limits are the motion's to check (its error names the joint).
+        if let Some(c) = self.motion.centre.iter().find(|c| !c.is_finite()) {
+            return bad("motion.centre", *c, "finite");
+        }
+        let highest = self.motion.base_frequency * self.motion.harmonics as f64;
+        if self.motion.kind == MotionKind::Fourier {
+            let max = 1.0 / (SAMPLES_PER_PERIOD * highest);
+            if self.sample_period > max * (1.0 + 1e-9) {
+                return Err(ConvergenceError::PeriodTooLong {
+                    sample_period: self.sample_period,
+                    frequency: highest,
+                    max,
+                });
+            }
+        }
+        match self.velocity {
+            VelocityMeasurement::Exact => {}
+            VelocityMeasurement::Tachometer { resolution } => {
+                if !(resolution.is_finite() && resolution > 0.0) {
+                    return bad("velocity.resolution", resolution, positive);
+                }
+            }
+            VelocityMeasurement::FilteredDifference { cutoff } => {
+                if cutoff.is_nan() || cutoff <= 0.0 {
+                    return bad("velocity.cutoff", cutoff, "positive (infinite: the plain difference)");
+                }
+                if self.motion.kind == MotionKind::Fourier && cutoff < highest {
+                    return bad(
+                        "velocity.cutoff",
+                        cutoff,
+                        "at least the reference motion's fastest harmonic (below it the filter removes the motion)",
+                    );
+                }
+            }
+        }
+        if !(self.hold_lead.is_finite() && (0.0..=1.0).contains(&self.hold_lead)) {
+            return bad("hold_lead", self.hold_lead, "in [0, 1]");
+        }
+        if let Some(v) = self.coulomb_smoothing
+            && !(v.is_finite() && v > 0.0)
+        {
+            return bad("coulomb_smoothing", v, positive);
         }
         for (setting, values) in
             [("true_parameters", &self.true_parameters), ("initial_estimates", &self.initial_estimates)]
@@ -392,6 +565,31 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
         }
         Ok(())
     }
+}
+
+/// An estimate of a run's wall time on this machine: the integration steps at four forward-dynamics evaluations
+/// each (RK4) and the samples at three regressor evaluations and a least-squares update each (the controller), with
+/// the model's functions timed here.
+pub fn estimate_wall_seconds<M: RobotModel<N, B>, const N: usize, const B: usize>(model: &M, size: &RunSize) -> f64 {
+    let beta = model.nominal_base_parameters();
+    let q = [0.1; N];
+    let calls = 16;
+    let started = std::time::Instant::now();
+    let mut sink = 0.0;
+    for k in 0..calls {
+        let qd = [0.01 * k as f64; N];
+        sink += model.forward_dynamics(&q, &qd, &[1.0; N], &beta)[0];
+    }
+    let forward = started.elapsed().as_secs_f64() / calls as f64;
+    let started = std::time::Instant::now();
+    for k in 0..calls {
+        let qd = [0.01 * k as f64; N];
+        sink += model.slotine_li_regressor(&q, &qd, &qd, &qd)[0][0];
+    }
+    let regressor = started.elapsed().as_secs_f64() / calls as f64;
+    std::hint::black_box(sink);
+    let update = (B * B) as f64 * 2e-9;
+    size.integration_steps as f64 * 4.0 * forward + size.samples as f64 * (3.0 * regressor + update)
 }
 
 /// The default gains from the nominal model (what a designer knows before identification) along the motion's
@@ -666,7 +864,7 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     config: &ConvergenceConfig<N, B>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<ConvergenceReport<N>, ConvergenceError> {
-    config.validate()?;
+    config.check(&model)?;
     let truth = config.true_parameters.unwrap_or_else(|| model.nominal_base_parameters());
     let initial = config.initial_estimates.unwrap_or_else(|| truth.map(|b| config.scale * b));
     let trajectory = motion(&model, &config.motion, config.duration)?;
@@ -693,7 +891,8 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     }
     let actuation = if config.ideal_actuators { Actuation::Ideal } else { Actuation::Drives(drives) };
     let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?
-        .with_velocity_measurement(config.velocity);
+        .with_velocity_measurement(config.velocity)
+        .with_budget(config.budget);
     let log = sim.run_with_progress(&mut controller, &trajectory, config.duration, progress)?;
     let estimated = log.final_estimates().map(<[f64]>::to_vec).unwrap_or_default();
     let parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);

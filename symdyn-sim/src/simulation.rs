@@ -43,7 +43,7 @@ use crate::log::{Log, Sample, Saturation};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// The state or the controller's command left physical bounds or became non-finite.
-    #[error("the simulation diverged at t = {t} s: {signal} of q{} is {value}", .joint + 1)]
+    #[error("the simulation diverged at t = {t:?} s: the {signal} of q{} is {value:?}{}", .joint + 1, beyond(.bound))]
     Diverged {
         /// Time (s) of the first internal step (or sampling instant) out of bounds.
         t: f64,
@@ -54,6 +54,8 @@ pub enum SimError {
         signal: &'static str,
         /// Its value.
         value: f64,
+        /// The divergence bounds `[lo, hi]` it left; `None` when the value is not finite.
+        bound: Option<[f64; 2]>,
     },
     /// The sampling period is not a positive finite number.
     #[error("the sampling period must be a positive number of seconds, got {value}")]
@@ -84,11 +86,27 @@ pub enum SimError {
         value: f64,
     },
     /// The adaptive integrator's step became too small.
-    #[error("{0}")]
+    #[error(transparent)]
     StepSize(#[from] StepSizeUnderflow),
     /// A drive's data are invalid.
-    #[error("{0}")]
+    #[error(transparent)]
     Drive(#[from] DriveError),
+    /// The run is larger than its [`RunBudget`]: its log would not fit the memory allowed, or it has more
+    /// integration steps than allowed (it would not end in a reasonable time).
+    #[error(
+        "a run of {duration:?} s sampled every {sample_period:?} s is too large: {size}; the limit is {}",
+        budget.describe_exceeded(size)
+    )]
+    TooLarge {
+        /// The sampling period (s).
+        sample_period: f64,
+        /// The duration (s).
+        duration: f64,
+        /// What the run would need.
+        size: RunSize,
+        /// What it may need.
+        budget: RunBudget,
+    },
     /// A true base parameter is not finite.
     #[error("true base parameter {index} (`{name}`) is not finite: {value}")]
     BadParameter {
@@ -149,6 +167,112 @@ pub enum SimError {
         /// The system's message.
         message: String,
     },
+}
+
+/// The bounds of a divergence message: `, outside [lo, hi]`, or nothing for a value that is not finite.
+fn beyond(bound: &Option<[f64; 2]>) -> String {
+    match bound {
+        Some([lo, hi]) => format!(", outside the divergence bounds [{lo:?}, {hi:?}]"),
+        None => String::new(),
+    }
+}
+
+/// What a run needs before it starts: its samples, the integrator's steps and the memory of its log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunSize {
+    /// Sampling instants, `⌈duration / T_s⌉ + 1` (each one a controller step and a logged sample).
+    pub samples: u64,
+    /// Internal integration steps (fixed-step RK4: sampling intervals × steps per interval; the adaptive
+    /// integrator: at least one per interval).
+    pub integration_steps: u64,
+    /// Bytes of the log: samples × (one [`Sample`] + the controller's estimates).
+    pub log_bytes: u64,
+}
+
+impl RunSize {
+    /// The size of a run of `duration` seconds sampled every `sample_period` seconds with `steps_per_interval`
+    /// integration steps per sampling interval, logging `estimates` controller estimates per sample; counts that
+    /// do not fit in 64 bits saturate at `u64::MAX`.
+    pub fn of<const N: usize>(sample_period: f64, duration: f64, steps_per_interval: u64, estimates: usize) -> RunSize {
+        let intervals = (duration / sample_period - 1e-9).ceil().max(0.0);
+        // `as` saturates: an absurd ratio (1e300) becomes u64::MAX, never a wrapped or undefined count.
+        let intervals = if intervals.is_finite() { intervals as u64 } else { u64::MAX };
+        let samples = intervals.saturating_add(1);
+        let per_sample = (std::mem::size_of::<Sample<N>>() + estimates * std::mem::size_of::<f64>()) as u64;
+        RunSize {
+            samples,
+            integration_steps: intervals.saturating_mul(steps_per_interval.max(1)),
+            log_bytes: samples.saturating_mul(per_sample),
+        }
+    }
+}
+
+impl std::fmt::Display for RunSize {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} samples ({} of log) and {} integration steps",
+            self.samples,
+            bytes(self.log_bytes),
+            self.integration_steps
+        )
+    }
+}
+
+/// A byte count for people: `512 B`, `3.2 MB`, `1.5 GB`, `2.0e3 TB`.
+pub fn bytes(n: u64) -> String {
+    let n = n as f64;
+    match n {
+        n if n < 1e3 => format!("{n} B"),
+        n if n < 1e6 => format!("{:.1} kB", n / 1e3),
+        n if n < 1e9 => format!("{:.1} MB", n / 1e6),
+        n if n < 1e12 => format!("{:.1} GB", n / 1e9),
+        n if n < 1e15 => format!("{:.1} TB", n / 1e12),
+        n => format!("{:.1e} TB", n / 1e12),
+    }
+}
+
+/// The largest run a [`Simulation`] starts: the memory of its log and its integration steps. The log keeps every
+/// signal at every sampling instant (its CSV, the report's tracking errors and saturation counts are read from it),
+/// so a run too large for it is refused before it starts rather than decimated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RunBudget {
+    /// The log's memory (bytes); default [`RunBudget::DEFAULT_LOG_BYTES`].
+    pub max_log_bytes: u64,
+    /// Integration steps; default [`RunBudget::DEFAULT_INTEGRATION_STEPS`].
+    pub max_integration_steps: u64,
+}
+
+impl RunBudget {
+    /// The default memory of a log: 2 GB (two million samples of the 6-DOF PUMA with its 58 estimates, 2000 s at
+    /// 1 ms).
+    pub const DEFAULT_LOG_BYTES: u64 = 2_000_000_000;
+    /// The default number of integration steps: 5·10⁸ (about 10 to 30 minutes of a release build; 50 000 s of the
+    /// default drives at 100 µs per step).
+    pub const DEFAULT_INTEGRATION_STEPS: u64 = 500_000_000;
+
+    /// Checks `size` against the budget.
+    pub fn admits(&self, size: &RunSize) -> bool {
+        size.log_bytes <= self.max_log_bytes && size.integration_steps <= self.max_integration_steps
+    }
+
+    /// The limits `size` exceeds, for messages.
+    pub fn describe_exceeded(&self, size: &RunSize) -> String {
+        let mut parts = Vec::new();
+        if size.log_bytes > self.max_log_bytes {
+            parts.push(format!("{} of log", bytes(self.max_log_bytes)));
+        }
+        if size.integration_steps > self.max_integration_steps || parts.is_empty() {
+            parts.push(format!("{} integration steps", self.max_integration_steps));
+        }
+        parts.join(" and ")
+    }
+}
+
+impl Default for RunBudget {
+    fn default() -> Self {
+        RunBudget { max_log_bytes: Self::DEFAULT_LOG_BYTES, max_integration_steps: Self::DEFAULT_INTEGRATION_STEPS }
+    }
 }
 
 /// How the joints are driven.
@@ -263,6 +387,7 @@ pub struct Simulation<M, const N: usize, const B: usize> {
     coulomb: CoulombFriction,
     divergence: DivergenceLimits,
     initial: Option<([f64; N], [f64; N])>,
+    budget: RunBudget,
 }
 
 const ROWS: usize = 5;
@@ -356,6 +481,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             coulomb: CoulombFriction::default(),
             divergence: DivergenceLimits::default(),
             initial: None,
+            budget: RunBudget::default(),
         })
     }
 
@@ -381,6 +507,25 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
     pub fn with_divergence_limits(mut self, limits: DivergenceLimits) -> Self {
         self.divergence = limits;
         self
+    }
+
+    /// Sets the largest run [`Simulation::run`] starts (default [`RunBudget::default`]).
+    pub fn with_budget(mut self, budget: RunBudget) -> Self {
+        self.budget = budget;
+        self
+    }
+
+    /// The size of a run of `duration` seconds with this simulation's integrator, logging `estimates` controller
+    /// estimates per sample.
+    pub fn run_size(&self, duration: f64, estimates: usize) -> RunSize {
+        let steps = match self.integrator() {
+            Integrator::Rk4 { step } => {
+                let n = (self.sample_period / step).round();
+                if n.is_finite() && n >= 1.0 { n as u64 } else { 1 }
+            }
+            Integrator::Adaptive { .. } => 1,
+        };
+        RunSize::of::<N>(self.sample_period, duration, steps, estimates)
     }
 
     /// Starts from positions `q` and velocities `qd` (currents and integrators zero) instead of the reference at 0.
@@ -509,7 +654,12 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 0
             }
         };
-        let intervals = (duration / ts - 1e-9).ceil().max(0.0) as usize;
+        let size = self.run_size(duration, controller.estimates().map_or(0, <[f64]>::len));
+        if !self.budget.admits(&size) {
+            return Err(SimError::TooLarge { sample_period: ts, duration, size, budget: self.budget });
+        }
+        // Within the budget the count fits a usize.
+        let intervals = usize::try_from(size.samples - 1).unwrap_or(usize::MAX - 1);
         let drives = self.drives();
 
         // The plant's copy of β: with smoothed Coulomb friction the FCj entries move into the explicit term.
@@ -618,7 +768,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             }
             let torque = controller.step(t, ts, &measured, &reference);
             if let Some(j) = torque.iter().position(|v| !v.is_finite()) {
-                return Err(SimError::Diverged { t, joint: j, signal: "torque command", value: torque[j] });
+                return Err(SimError::Diverged { t, joint: j, signal: "torque command", value: torque[j], bound: None });
             }
             let mut saturation = [Saturation::default(); N];
             let mut set_point = [0.0; N];
@@ -751,20 +901,27 @@ fn check_state<const N: usize>(
 ) -> Result<(), SimError> {
     for (r, row) in y.iter().enumerate() {
         if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { t, joint: j, signal: SIGNALS[r], value: row[j] });
+            return Err(SimError::Diverged { t, joint: j, signal: SIGNALS[r], value: row[j], bound: None });
         }
     }
     for j in 0..N {
+        let diverged = |signal, value, bound: f64| SimError::Diverged {
+            t,
+            joint: j,
+            signal,
+            value,
+            bound: Some([-bound, bound]),
+        };
         if y[1][j].abs() > velocity_bound[j] {
-            return Err(SimError::Diverged { t, joint: j, signal: "velocity", value: y[1][j] });
+            return Err(diverged("velocity", y[1][j], velocity_bound[j]));
         }
         if y[2][j].abs() > current_bound[j] {
-            return Err(SimError::Diverged { t, joint: j, signal: "current", value: y[2][j] });
+            return Err(diverged("current", y[2][j], current_bound[j]));
         }
         if let Some((lo, hi)) = position_bound[j]
             && !(lo..=hi).contains(&y[0][j])
         {
-            return Err(SimError::Diverged { t, joint: j, signal: "position", value: y[0][j] });
+            return Err(SimError::Diverged { t, joint: j, signal: "position", value: y[0][j], bound: Some([lo, hi]) });
         }
     }
     Ok(())

@@ -156,7 +156,7 @@ fn a_diverging_loop_is_an_error() {
     let sim = Simulation::new(Scara, beta, Actuation::Ideal, 5e-3).expect("valid plant");
     let mut absurd = PdGravity { model: Scara, beta, kp: [1e9; 4], kd: [1e7; 4] };
     match sim.run(&mut absurd, &cycle, 2.0) {
-        Err(SimError::Diverged { t, joint, signal, value }) => {
+        Err(SimError::Diverged { t, joint, signal, value, .. }) => {
             assert!(t > 0.0 && t < 2.0, "diverged at t = {t}");
             assert!(joint < 4 && !signal.is_empty(), "joint {joint}, signal {signal}, value {value}");
         }
@@ -173,7 +173,7 @@ fn a_diverging_loop_is_an_error() {
     let mut nan = Scripted { torque: |k: usize| if k == 3 { [f64::NAN; 4] } else { [0.0; 4] }, calls: Vec::new() };
     let err = sim.run(&mut nan, &cycle, 1.0).expect_err("NaN command");
     assert!(
-        matches!(err, SimError::Diverged { t: 0.015, joint: 0, signal: "torque command", value } if value.is_nan()),
+        matches!(err, SimError::Diverged { t: 0.015, joint: 0, signal: "torque command", value, bound: None } if value.is_nan()),
         "{err:?}"
     );
 }

@@ -96,7 +96,7 @@ pub struct Location {
 
 impl std::fmt::Display for Location {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}", self.line, self.column)
+        write!(f, "line {}, column {}", self.line, self.column)
     }
 }
 
@@ -259,6 +259,17 @@ pub enum StrategyError {
         /// The stage.
         stage: String,
         /// Where the value is.
+        at: Location,
+    },
+    /// A stage changes nothing (it has only its time and name): most likely a misspelt or misplaced key.
+    #[error(
+        "{at}: {stage} changes nothing; give it store, freeze, enable, resume, kp, kd, lambda, gamma_inverse or \
+         gamma_inverse_factor"
+    )]
+    EmptyStage {
+        /// The stage.
+        stage: String,
+        /// Where the stage's time is.
         at: Location,
     },
     /// A stage both freezes and enables the same group.
@@ -465,6 +476,15 @@ impl Strategy {
     pub fn store_names(&self) -> &[String] {
         &self.store_names
     }
+    /// The labels and times of the stages that start after `duration` seconds: in a run of that length they never
+    /// apply (a caller warns of them).
+    pub fn stages_after(&self, duration: f64) -> Vec<(String, f64)> {
+        (0..self.stages.len())
+            .filter(|&i| self.stages[i].at > duration)
+            .map(|i| (self.stage_label(i), self.stages[i].at))
+            .collect()
+    }
+
     /// The label of stage `index` in messages: `stage 2 "link 3"` (numbered from 1).
     pub fn stage_label(&self, index: usize) -> String {
         stage_label(index, self.stages.get(index).and_then(|s| s.name.as_deref()))

@@ -87,7 +87,7 @@ impl Context<'_> {
 pub(super) fn parse(text: &str, parameter_names: &[&str], joint_names: &[&str]) -> Result<Strategy, StrategyError> {
     let raw: RawFile = toml::from_str(text).map_err(|e| StrategyError::Syntax {
         at: Location::of_offset(text, e.span().map_or(0, |s| s.start)),
-        message: e.message().trim().to_string(),
+        message: e.message().trim().replace('\n', " "),
     })?;
     let cx = Context { text, parameter_names, joint_names };
     let mut strategy = Strategy::tune_all(parameter_names, joint_names);
@@ -209,6 +209,14 @@ fn parse_stage(cx: &Context, strategy: &mut Strategy, index: usize, raw: &RawSta
             });
         }
         stage.enable.push((group, mask));
+    }
+    let changes = raw.store.is_some()
+        || !raw.freeze.is_empty()
+        || !raw.enable.is_empty()
+        || !raw.resume.is_empty()
+        || [&raw.kp, &raw.kd, &raw.lambda, &raw.gamma_inverse, &raw.gamma_inverse_factor].iter().any(|t| !t.is_empty());
+    if !changes {
+        return Err(StrategyError::EmptyStage { stage: label, at: cx.at(&raw.at) });
     }
     for (name, from) in in_file_order(&raw.resume) {
         let group = group_of(strategy, name)?;

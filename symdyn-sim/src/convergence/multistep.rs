@@ -155,6 +155,9 @@ where
     MA: RobotModel<NA, BA> + Clone,
     MF: RobotModel<NF, BF> + Clone,
 {
+    // Both steps' settings before step 1 runs: a bad step 2 is not found a minute later.
+    arm_config.check(&arm)?;
+    full_config.check(&full)?;
     let map = LockMap::fit(&arm, &full, locked, arm_config.seed)?;
     let full_truth = full_config.true_parameters.unwrap_or_else(|| full.nominal_base_parameters());
     let mut arm_config = arm_config.clone();

@@ -30,7 +30,76 @@ pub struct Payload {
 /// The names of a load's standard parameters, in the model's order for a link (`XX XY XZ YY YZ ZZ MX MY MZ M`).
 pub const LOAD_PARAMETERS: [&str; 10] = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"];
 
+/// The farthest a payload's centre of mass may lie from the last link's frame origin (m): a load held by the last
+/// link, not a distant mass.
+pub const MAX_PAYLOAD_DISTANCE: f64 = 2.0;
+
+/// The heaviest payload relative to the robot's own mass (the sum of its links' masses).
+pub const MAX_PAYLOAD_RATIO: f64 = 10.0;
+
 impl Payload {
+    /// A load of `mass` kg with its centre of mass at `com` (m, the last link's frame) and the inertia of a solid
+    /// sphere of radius `radius` (m) about it.
+    pub fn sphere(mass: f64, com: [f64; 3], radius: f64) -> Payload {
+        let i = 0.4 * mass * radius * radius;
+        Payload { mass, com, inertia: [i, i, i, 0.0, 0.0, 0.0] }
+    }
+
+    /// Checks that the load is a body: a positive finite mass, a finite centre of mass within
+    /// [`MAX_PAYLOAD_DISTANCE`] of the frame origin, and an inertia about the centre of mass that a body has
+    /// (finite, positive semi-definite, each principal moment at most the sum of the other two).
+    ///
+    /// # Errors
+    /// [`ConvergenceError::BadPayload`] naming what is wrong.
+    pub fn validate(&self) -> Result<(), ConvergenceError> {
+        let bad = |what, value, requirement: &str| {
+            Err(ConvergenceError::BadPayload { what, value, requirement: requirement.to_string() })
+        };
+        if !(self.mass.is_finite() && self.mass > 0.0) {
+            return bad("mass", self.mass, "a positive number of kg");
+        }
+        if let Some(c) = self.com.iter().find(|c| !c.is_finite()) {
+            return bad("centre of mass", *c, "finite");
+        }
+        let distance = self.com.iter().map(|c| c * c).sum::<f64>().sqrt();
+        if distance > MAX_PAYLOAD_DISTANCE {
+            return bad(
+                "distance of the centre of mass from the last link's frame",
+                distance,
+                &format!("at most {MAX_PAYLOAD_DISTANCE} m"),
+            );
+        }
+        if let Some(v) = self.inertia.iter().find(|v| !v.is_finite()) {
+            return bad("inertia", *v, "finite");
+        }
+        // A body's inertia about its centre of mass is I = tr(Σ)·1 − Σ with Σ = ∫ r rᵀ dm positive
+        // semi-definite; so Σ = tr(I)/2·1 − I must be, which also gives I ⪰ 0 and the triangle inequalities.
+        let [ixx, iyy, izz, ixy, ixz, iyz] = self.inertia;
+        let half = 0.5 * (ixx + iyy + izz);
+        let (sxx, syy, szz) = (half - ixx, half - iyy, half - izz);
+        let (sxy, sxz, syz) = (-ixy, -ixz, -iyz);
+        // The principal minors of Σ, each with its degree (for a tolerance of its size).
+        let minors = [
+            (sxx, 1),
+            (syy, 1),
+            (szz, 1),
+            (sxx * syy - sxy * sxy, 2),
+            (sxx * szz - sxz * sxz, 2),
+            (syy * szz - syz * syz, 2),
+            (sxx * (syy * szz - syz * syz) - sxy * (sxy * szz - syz * sxz) + sxz * (sxy * syz - syy * sxz), 3),
+        ];
+        let size = half.abs().max(f64::MIN_POSITIVE);
+        if let Some(&(m, _)) = minors.iter().find(|&&(m, degree)| m < -1e-12 * size.powi(degree)) {
+            return bad(
+                "inertia",
+                m,
+                "the inertia of a body about its centre of mass: positive semi-definite with each principal moment \
+                 at most the sum of the other two",
+            );
+        }
+        Ok(())
+    }
+
     /// The load's standard parameters about the link frame's origin, in the order of [`LOAD_PARAMETERS`].
     pub fn standard_parameters(&self) -> [f64; 10] {
         let m = self.mass;
@@ -87,6 +156,8 @@ pub fn run_payload<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     payload: &Payload,
     progress: &mut dyn FnMut(f64),
 ) -> Result<PayloadReport<N>, ConvergenceError> {
+    config.check(&model)?;
+    payload.validate()?;
     let pi_load = payload.standard_parameters();
     if let Some(v) = pi_load.iter().find(|v| !v.is_finite()) {
         return Err(ConvergenceError::BadSetting { setting: "payload", value: *v, requirement: "finite" });
@@ -102,6 +173,18 @@ pub fn run_payload<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
             requirement: "the model's standard parameters XX…M of its last link",
         })?;
     let pi = model.nominal_standard_parameters().to_vec();
+    let robot_mass: f64 =
+        (1..=N).filter_map(|j| names.iter().position(|n| *n == format!("M{j}"))).map(|i| pi[i].abs()).sum();
+    if robot_mass > 0.0 && payload.mass > MAX_PAYLOAD_RATIO * robot_mass {
+        return Err(ConvergenceError::BadPayload {
+            what: "mass",
+            value: payload.mass,
+            requirement: format!(
+                "at most {MAX_PAYLOAD_RATIO} × the robot's own mass ({robot_mass} kg): {} kg",
+                MAX_PAYLOAD_RATIO * robot_mass
+            ),
+        });
+    }
     let base_of = |pi: &[f64]| {
         model.base_parameters_of(pi).ok_or(ConvergenceError::BadSetting {
             setting: "standard parameter count",
