@@ -46,15 +46,15 @@ pub struct ConvergeArgs {
     #[arg(value_name = "ROBOT", long_help = robot_help())]
     pub robot: String,
     /// Controller sampling period in seconds (default: 0.005 for scara, 0.001 otherwise, as in the paper).
-    #[arg(long, value_name = "SECONDS", value_parser = crate::d2c::parse_period)]
+    #[arg(long, value_name = "SECONDS", value_parser = crate::d2c::parse_period, allow_hyphen_values = true)]
     pub ts: Option<f64>,
     /// Initial estimates = SCALE × the true base parameters (the paper: 5, "scaled up by 500 %"); with --payload,
     /// the robot's values plus SCALE × the load's contribution.
-    #[arg(long, default_value_t = 5.0, value_name = "SCALE", value_parser = positive)]
+    #[arg(long, default_value_t = 5.0, value_name = "SCALE", value_parser = positive, allow_hyphen_values = true)]
     pub scale: f64,
     /// Simulated seconds (default: the tuned length for the robot, 60 s); with --multistep, per step (each of the two
     /// runs lasts S seconds).
-    #[arg(long, value_name = "S", value_parser = positive)]
+    #[arg(long, value_name = "S", value_parser = positive, allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// A tuning strategy (TOML; see the symdyn_control::strategy docs); default: derived from the parameter graph.
     #[arg(long, value_name = "FILE")]
@@ -96,7 +96,7 @@ pub struct ConvergeArgs {
     pub json: bool,
     /// The controller's velocity from the encoder: the difference of successive encoder positions through a
     /// first-order low-pass at HZ (default: the exact velocity, as from an ideal tachometer).
-    #[arg(long, value_name = "HZ", value_parser = positive)]
+    #[arg(long, value_name = "HZ", value_parser = positive, allow_hyphen_values = true)]
     pub velocity_cutoff: Option<f64>,
 }
 
@@ -235,7 +235,10 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         writeln!(out)?;
     } else {
         write!(out, "{}", outcome.text)?;
-        writeln!(out, "wall time: {elapsed:.1} s ({:.0}× real time)", outcome.simulated_seconds / elapsed)?;
+        // Short runs are slower than real time in a debug build: two significant digits, never `0×`.
+        let ratio = outcome.simulated_seconds / elapsed.max(1e-9);
+        let digits = if ratio >= 10.0 { 0 } else { 2 };
+        writeln!(out, "wall time: {elapsed:.1} s ({ratio:.digits$}× real time)")?;
     }
     Ok(())
 }

@@ -161,12 +161,29 @@ fn error_of(text: &str, line: usize) -> StrategyError {
         | StrategyError::BadStoreName { at, .. }
         | StrategyError::BadTime { at, .. }
         | StrategyError::BadValue { at, .. }
-        | StrategyError::FrozenAndEnabled { at, .. } => *at,
+        | StrategyError::FrozenAndEnabled { at, .. }
+        | StrategyError::EmptyStage { at, .. } => *at,
         other => panic!("error without a location: {other}"),
     };
     assert_eq!(at.line, line, "line of {err}");
-    assert!(err.to_string().starts_with(&format!("{}:{}: ", at.line, at.column)), "message {err}");
+    let place = format!("line {}, column {}: ", at.line, at.column);
+    assert!(err.to_string().starts_with(&place), "message {err}");
     err
+}
+
+#[test]
+fn a_stage_that_changes_nothing_is_an_error_and_late_stages_are_listed() {
+    // Only a name and a time: a misspelt key in a table the format does not deny would end up here.
+    let err = error_of("[[stage]]\nname = \"wait\"\nat = 1.0\n\n[[stage]]\nat = 2.0\nfreeze = [\"all\"]\n", 3);
+    assert!(matches!(&err, StrategyError::EmptyStage { stage, .. } if stage == "stage 1 \"wait\""), "{err}");
+    assert!(err.to_string().contains("changes nothing"), "{err}");
+    let strategy = parse("[[stage]]\nat = 1.0\nfreeze = [\"all\"]\n\n[[stage]]\nat = 90.0\nenable = { all = [\"all\"] }\n")
+        .expect("valid");
+    assert_eq!(strategy.stages_after(60.0), vec![("stage 2".to_string(), 90.0)]);
+    assert!(strategy.stages_after(90.0).is_empty(), "a stage at the last instant applies");
+    // A parser message spread over lines is one line in the error.
+    let err = error_of("[[stage]]\nat = 0.0\nkp = { q1 = \n", 3);
+    assert!(!err.to_string().contains('\n'), "{err}");
 }
 
 #[test]
@@ -205,7 +222,7 @@ fn bad_files_name_the_problem_and_its_line() {
     let err = error_of("[[stage]]\nat = 0.0\nresume = { all = \"later\" }\n", 3);
     assert!(matches!(&err, StrategyError::UnknownStore { name, .. } if name == "later"), "{err}");
 
-    let err = error_of("[[stage]]\nat = 2.0\n[[stage]]\nat = 1.0\n", 4);
+    let err = error_of("[[stage]]\nat = 2.0\nfreeze = [\"all\"]\n[[stage]]\nat = 1.0\n", 5);
     assert!(
         matches!(&err, StrategyError::BadTime { stage, value, .. } if stage == "stage 2" && *value == 1.0),
         "{err}"

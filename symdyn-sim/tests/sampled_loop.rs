@@ -9,6 +9,7 @@ use generated::{Emps, Scara};
 use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Phase, Reference, RobotModel, Trajectory};
 use symdyn_sim::{
+    RunBudget, RunSize,
     Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, SimError, Simulation, VelocityMeasurement,
 };
 
@@ -330,4 +331,54 @@ fn front_page_example() {
     assert!(log.max_tracking_error().iter().all(|e| *e < 0.02), "{:?}", log.max_tracking_error());
     let peaks = drives.joints.map(|d| d.peak_torque());
     assert_eq!(log.saturated_samples(), 0, "saturation {:?}, drive peak torques {peaks:?}", log.saturation_counts());
+}
+
+/// A run too large for its log or its time is refused before the first sample: a nanosecond period over a second
+/// would need about 500 GB of log, a tiny period overflowed the sample count; a budget can be set.
+#[test]
+fn a_run_beyond_the_budget_is_refused_before_it_starts() {
+    let beta = Scara.nominal_base_parameters();
+    let hold = Hold([0.0, 0.0, 0.1, 0.0]);
+    for (ts, duration) in [(1e-9, 1.0), (1e-300, 0.2), (5e-3, 1e9)] {
+        let sim = Simulation::new(Scara, beta, Actuation::Ideal, ts).expect("valid plant");
+        let started = std::time::Instant::now();
+        match sim.run(&mut ZeroTorque, &hold, duration) {
+            Err(SimError::TooLarge { size, budget, .. }) => {
+                assert!(!budget.admits(&size), "{size}");
+                assert_eq!(size, sim.run_size(duration, 0));
+            }
+            other => panic!("ts {ts}, duration {duration}: want TooLarge, got {other:?}"),
+        }
+        assert!(started.elapsed().as_secs_f64() < 1.0, "refused at once");
+    }
+    let err = Simulation::new(Scara, beta, Actuation::Ideal, 1e-9).unwrap().run(&mut ZeroTorque, &hold, 1.0);
+    let text = err.expect_err("too large").to_string();
+    assert!(text.contains("1000000001 samples") && text.contains("GB of log") && text.contains("limit"), "{text}");
+    // The size of a run: samples at 0, T_s, …, and the fixed steps between them.
+    let size = RunSize::of::<4>(5e-3, 1.0, 20, 15);
+    assert_eq!((size.samples, size.integration_steps), (201, 4000));
+    assert_eq!(size.log_bytes, 201 * (std::mem::size_of::<symdyn_sim::Sample<4>>() as u64 + 15 * 8));
+    // A smaller budget refuses a run the default admits.
+    let small = RunBudget { max_log_bytes: 1000, ..RunBudget::default() };
+    let sim = Simulation::new(Scara, beta, Actuation::Ideal, 5e-3).unwrap().with_budget(small);
+    assert!(matches!(sim.run(&mut ZeroTorque, &hold, 1.0), Err(SimError::TooLarge { .. })));
+    let sim = Simulation::new(Scara, beta, Actuation::Ideal, 5e-3).unwrap();
+    assert_eq!(sim.run(&mut ZeroTorque, &hold, 0.1).expect("within the budget").samples.len(), 21);
+}
+
+/// A divergence names the time, the joint, the signal and the bounds it left, once.
+#[test]
+fn a_divergence_names_the_bounds_it_left() {
+    let beta = Scara.nominal_base_parameters();
+    let cycle = scara_cycle(1);
+    let sim = Simulation::new(Scara, beta, Actuation::Ideal, 5e-3).expect("valid plant");
+    let mut absurd = PdGravity { model: Scara, beta, kp: [1e9; 4], kd: [1e7; 4] };
+    let err = sim.run(&mut absurd, &cycle, 2.0).expect_err("diverges");
+    let SimError::Diverged { bound, value, .. } = &err else { panic!("want Diverged, got {err:?}") };
+    if let Some([lo, hi]) = bound {
+        assert!(*value < *lo || *value > *hi, "{err}");
+        assert!(err.to_string().contains("outside the divergence bounds"), "{err}");
+    }
+    assert!(err.to_string().starts_with("the simulation diverged at t = "), "{err}");
+    assert!(std::error::Error::source(&err).is_none(), "a divergence has no source to repeat");
 }
