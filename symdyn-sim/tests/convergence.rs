@@ -317,3 +317,97 @@ fn the_coulomb_deadband_keeps_sticking_out_of_the_prediction() {
     assert!(with <= 0.005, "with the deadband FO1 drifts by {with}");
     assert!(without >= 0.05, "without the deadband FO1 drifts by {without} only");
 }
+
+/// Settings that cannot run are refused by `check` before any work: a period longer than the run or too long for
+/// the motion, a run too large for its budget (with an estimated wall time), a scale or a velocity filter out of
+/// range; each wrapped error says its text once.
+#[test]
+fn settings_that_cannot_run_are_refused_before_the_run() {
+    let refused = |c: &ConvergenceConfig<4, 15>| {
+        let started = std::time::Instant::now();
+        let err = convergence::run(Scara, c, &mut |_| {}).expect_err("refused");
+        assert!(started.elapsed().as_secs_f64() < 2.0, "refused at once: {err}");
+        // The same refusal (the estimated wall time is measured, so it differs between the two).
+        let checked = c.check(&Scara).expect_err("check refuses it too");
+        assert_eq!(std::mem::discriminant(&checked), std::mem::discriminant(&err), "{checked} / {err}");
+        err
+    };
+    let mut c = scara_config();
+    (c.sample_period, c.duration) = (0.5, 0.2);
+    assert!(matches!(refused(&c), ConvergenceError::PeriodLongerThanRun { .. }));
+    let mut c = scara_config();
+    c.sample_period = 10.0;
+    match refused(&c) {
+        ConvergenceError::PeriodTooLong { max, frequency, .. } => assert_eq!((max, frequency), (0.2, 0.5)),
+        other => panic!("want PeriodTooLong, got {other}"),
+    }
+    for (ts, duration) in [(1e-9, 1.0), (1e-300, 0.2), (5e-3, 1e9)] {
+        let mut c = scara_config();
+        (c.sample_period, c.duration) = (ts, duration);
+        match refused(&c) {
+            ConvergenceError::TooLarge { size, budget, estimated_seconds, .. } => {
+                assert!(!budget.admits(&size) && estimated_seconds > 0.0, "{size}");
+            }
+            other => panic!("ts {ts}, duration {duration}: want TooLarge, got {other}"),
+        }
+    }
+    for scale in [1e308, 1e-9, f64::NAN] {
+        let mut c = scara_config();
+        c.scale = scale;
+        assert!(matches!(refused(&c), ConvergenceError::BadSetting { setting: "scale", .. }), "scale {scale}");
+    }
+    for cutoff in [1e-300, 0.1, 0.0, f64::NAN] {
+        let mut c = scara_config();
+        c.velocity = symdyn_sim::VelocityMeasurement::FilteredDifference { cutoff };
+        let err = refused(&c);
+        assert!(matches!(err, ConvergenceError::BadSetting { setting: "velocity.cutoff", .. }), "{cutoff}: {err}");
+    }
+    // A default run fits the budget.
+    let size = scara_config().check(&Scara).expect("the default run");
+    assert_eq!(size.samples, 12_001);
+    // Wrapped errors: the text once, no source to print again.
+    let mut c = scara_config();
+    c.gear[0] = 0.0;
+    let err = convergence::run(Scara, &c, &mut |_| {}).expect_err("zero gear");
+    assert!(std::error::Error::source(&err).is_none(), "{err}");
+    let text = err.to_string();
+    assert!(text.starts_with("sizing the drives: drive of q1") && text.matches("gear").count() == 1, "{text}");
+}
+
+/// A load that is no body, or one the robot cannot carry, is refused; so is a step 2 that cannot run, before
+/// step 1 runs.
+#[test]
+fn bad_payloads_and_bad_second_steps_are_refused_first() {
+    let sphere = |mass, com| Payload::sphere(mass, com, 0.05);
+    for (load, what) in [
+        (sphere(0.0, [0.0; 3]), "mass"),
+        (sphere(f64::NAN, [0.0; 3]), "mass"),
+        (sphere(1.0, [0.0, f64::INFINITY, 0.0]), "centre of mass"),
+        (sphere(1.0, [1000.0, 0.0, 0.0]), "distance of the centre of mass from the last link's frame"),
+        (Payload { inertia: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0], ..sphere(1.0, [0.0; 3]) }, "inertia"),
+        (Payload { inertia: [f64::NAN, 0.1, 0.1, 0.0, 0.0, 0.0], ..sphere(1.0, [0.0; 3]) }, "inertia"),
+    ] {
+        match load.validate() {
+            Err(ConvergenceError::BadPayload { what: got, .. }) => assert_eq!(got, what, "{load:?}"),
+            other => panic!("{load:?}: want BadPayload, got {other:?}"),
+        }
+    }
+    assert_eq!(sphere(2.0, [0.0, 0.0, 0.05]).validate(), Ok(()));
+    let mut c = scara_config();
+    c.duration = 0.2;
+    match convergence::run_payload(Scara, &c, &sphere(1e6, [0.0; 3]), &mut |_| {}) {
+        Err(ConvergenceError::BadPayload { what: "mass", requirement, .. }) => {
+            assert!(requirement.contains("the robot's own mass"), "{requirement}")
+        }
+        other => panic!("want a mass too large for the robot, got {other:?}"),
+    }
+    // Step 2 with a bad scale: refused before step 1 runs (no progress reported).
+    let gear6 = Puma560.velocity_limits().map(Drive::default_gear);
+    let mut arm = ConvergenceConfig::defaults(&Puma5603Dof, 1e-3, [gear6[0], gear6[1], gear6[2]]);
+    let mut full = ConvergenceConfig::defaults(&Puma560, 1e-3, gear6);
+    (arm.duration, full.duration, full.duration) = (0.2, 0.2, 1e9);
+    let mut progressed = false;
+    let err = convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &[0.0; 3], &mut |_| progressed = true)
+        .expect_err("step 2 too large");
+    assert!(matches!(err, ConvergenceError::TooLarge { .. }) && !progressed, "{err}");
+}
