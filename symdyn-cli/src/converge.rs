@@ -20,9 +20,7 @@ use generated::{Puma560, Puma5603Dof};
 use symdyn_control::Strategy;
 use symdyn_model::RobotModel;
 use symdyn_sim::convergence::report::{JsonReport, multistep_table, payload_table, run_table};
-use symdyn_sim::convergence::{
-    self, ConvergenceConfig, ConvergenceError, ConvergenceReport, MultistepReport, Payload,
-};
+use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceError, ConvergenceReport, MultistepReport, Payload};
 use symdyn_sim::{Drive, VelocityMeasurement};
 
 use crate::args::{RobotArgs, parse_list};
@@ -170,9 +168,7 @@ fn explain(e: ConvergenceError, run: Option<&str>) -> anyhow::Error {
             "velocity.cutoff" => Some("--velocity-cutoff"),
             _ => None,
         },
-        ConvergenceError::PeriodLongerThanRun { .. } | ConvergenceError::TooLarge { .. } => {
-            Some("--ts and --duration")
-        }
+        ConvergenceError::PeriodLongerThanRun { .. } | ConvergenceError::TooLarge { .. } => Some("--ts and --duration"),
         ConvergenceError::PeriodTooLong { .. } => Some("--ts"),
         ConvergenceError::BadPayload { what: "inertia", .. } => Some("--payload-inertia"),
         ConvergenceError::BadPayload { .. } => Some("--payload"),
@@ -210,10 +206,11 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
         )),
         None => None,
     };
-    if let Some(dir) = &args.plot {
-        if dir.exists() && !dir.is_dir() {
-            bail!("--plot {} is a file; give a directory (created if missing) for the figures", dir.display());
-        }
+    if let Some(dir) = &args.plot
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        bail!("--plot {} is a file; give a directory (created if missing) for the figures", dir.display());
     }
     // Gear ratios from the description where it gives them, else the sizing rule's default for the joint's speed.
     let gear: Vec<f64> = robot
@@ -293,8 +290,7 @@ impl ModelVisitor for Converge<'_> {
         }
         config.check(&model).map_err(|e| explain(e, None))?;
         if let Some((file, text)) = &self.strategy_text {
-            let strategy =
-                Strategy::for_model(text, &model).map_err(|e| anyhow::anyhow!("--strategy {file}: {e}"))?;
+            let strategy = Strategy::for_model(text, &model).map_err(|e| anyhow::anyhow!("--strategy {file}: {e}"))?;
             for (stage, at) in strategy.stages_after(config.duration) {
                 crate::note!(
                     "warning: --strategy {file}: {stage} is at t = {at} s, after the end of the run ({} s); it never \

@@ -155,7 +155,11 @@ fn payload_cases() -> Vec<Case> {
         payload("converge: an empty payload", "", &["--payload is empty"]),
         payload("converge: a payload of 1e300 kg", "1e300", &["--payload", "1e300", "the robot's own mass"]),
         payload("converge: a payload a kilometre away", "1,1000,0,0", &["--payload", "1000.0", "at most 2 m"]),
-        payload("converge: a payload at infinity", "1,0,inf,0", &["--payload", "`inf` is not a finite number (entry 3)"]),
+        payload(
+            "converge: a payload at infinity",
+            "1,0,inf,0",
+            &["--payload", "`inf` is not a finite number (entry 3)"],
+        ),
         inertia(
             "converge: an inertia no body has",
             "1,0,0,0,0,0",
@@ -253,9 +257,7 @@ fn strategy_cases() -> Vec<Case> {
         strategy("converge: a resume from a store never made", "[[stage]]\nat = 0.0\nresume = { all = \"x\" }\n")
             .fails(&["s.toml", "line 3", "\"x\"", "store"])
             .within(10),
-        strategy("converge: a strategy that is not text", "\u{0}\u{1}[[")
-            .fails(&["s.toml", "line 1"])
-            .within(10),
+        strategy("converge: a strategy that is not text", "\u{0}\u{1}[[").fails(&["s.toml", "line 1"]).within(10),
         Case::new("converge: a strategy file in UTF-16")
             .file("s.toml", [0xff_u8, 0xfe, b'a', 0])
             .args(&scara(&["--strategy", "{dir}/s.toml", "--duration", "0.2"]))

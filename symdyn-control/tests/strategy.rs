@@ -177,8 +177,9 @@ fn a_stage_that_changes_nothing_is_an_error_and_late_stages_are_listed() {
     let err = error_of("[[stage]]\nname = \"wait\"\nat = 1.0\n\n[[stage]]\nat = 2.0\nfreeze = [\"all\"]\n", 3);
     assert!(matches!(&err, StrategyError::EmptyStage { stage, .. } if stage == "stage 1 \"wait\""), "{err}");
     assert!(err.to_string().contains("changes nothing"), "{err}");
-    let strategy = parse("[[stage]]\nat = 1.0\nfreeze = [\"all\"]\n\n[[stage]]\nat = 90.0\nenable = { all = [\"all\"] }\n")
-        .expect("valid");
+    let strategy =
+        parse("[[stage]]\nat = 1.0\nfreeze = [\"all\"]\n\n[[stage]]\nat = 90.0\nenable = { all = [\"all\"] }\n")
+            .expect("valid");
     assert_eq!(strategy.stages_after(60.0), vec![("stage 2".to_string(), 90.0)]);
     assert!(strategy.stages_after(90.0).is_empty(), "a stage at the last instant applies");
     // A parser message spread over lines is one line in the error.

@@ -768,7 +768,13 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             }
             let torque = controller.step(t, ts, &measured, &reference);
             if let Some(j) = torque.iter().position(|v| !v.is_finite()) {
-                return Err(SimError::Diverged { t, joint: j, signal: "torque command", value: torque[j], bound: None });
+                return Err(SimError::Diverged {
+                    t,
+                    joint: j,
+                    signal: "torque command",
+                    value: torque[j],
+                    bound: None,
+                });
             }
             let mut saturation = [Saturation::default(); N];
             let mut set_point = [0.0; N];
@@ -905,13 +911,8 @@ fn check_state<const N: usize>(
         }
     }
     for j in 0..N {
-        let diverged = |signal, value, bound: f64| SimError::Diverged {
-            t,
-            joint: j,
-            signal,
-            value,
-            bound: Some([-bound, bound]),
-        };
+        let diverged =
+            |signal, value, bound: f64| SimError::Diverged { t, joint: j, signal, value, bound: Some([-bound, bound]) };
         if y[1][j].abs() > velocity_bound[j] {
             return Err(diverged("velocity", y[1][j], velocity_bound[j]));
         }

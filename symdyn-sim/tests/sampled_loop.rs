@@ -9,8 +9,8 @@ use generated::{Emps, Scara};
 use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Phase, Reference, RobotModel, Trajectory};
 use symdyn_sim::{
-    RunBudget, RunSize,
-    Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, SimError, Simulation, VelocityMeasurement,
+    Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, RunBudget, RunSize, SimError, Simulation,
+    VelocityMeasurement,
 };
 
 /// Standing still at `q`.
