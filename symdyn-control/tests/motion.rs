@@ -470,3 +470,18 @@ fn motion_csv_has_no_phase_column_and_every_cell_a_number() {
     let err = motion::write_motion_csv(&series, -1.0, Vec::new()).expect_err("dt");
     assert_eq!(err, TrajectoryError::BadSamplePeriod { value: -1.0 });
 }
+
+/// Counts beyond memory are errors, not an abort: an export at 1e-300 s, a series of a billion harmonics.
+#[test]
+fn absurd_counts_are_errors_not_allocations() {
+    let cycle = scara_cycle(1);
+    for dt in [1e-300, 1e-12] {
+        match motion::sample(&cycle, dt) {
+            Err(TrajectoryError::TooMany { what: "samples", limit, .. }) => assert_eq!(limit, motion::MAX_SAMPLES),
+            other => panic!("dt {dt}: want TooMany, got {:?}", other.map(|s| s.len())),
+        }
+    }
+    let err = FourierTrajectory::random(0.1, 1_000_000_000, [0.0; 2], 1.0, &limits2(), 0.8, 1).expect_err("too many");
+    assert!(matches!(err, TrajectoryError::TooMany { what: "harmonics", .. }), "{err}");
+    assert!(err.to_string().contains("at most 10000"), "{err}");
+}

@@ -130,6 +130,17 @@ pub enum TrajectoryError {
         /// The period given.
         value: f64,
     },
+    /// A count derived from the settings (samples of an export, harmonics of a series) beyond what can be held
+    /// in memory.
+    #[error("{count:?} {what} are too many: at most {limit}")]
+    TooMany {
+        /// `samples`, `harmonics`.
+        what: &'static str,
+        /// The count the settings ask for (a float: it may be beyond any integer).
+        count: f64,
+        /// The most allowed.
+        limit: usize,
+    },
     /// A CSV file cannot be written.
     #[error("{file}: {message}")]
     Io {

@@ -5,6 +5,9 @@ use std::path::Path;
 
 use super::{Reference, Trajectory, TrajectoryError};
 
+/// The most samples [`sample`] gives (100 million: several GB of references).
+pub const MAX_SAMPLES: usize = 100_000_000;
+
 /// The trajectory sampled every `dt` seconds from 0 to its duration (the last sample at the first multiple of
 /// `dt` not before the end).
 pub fn sample<const N: usize, T: Trajectory<N> + ?Sized>(
@@ -15,7 +18,11 @@ pub fn sample<const N: usize, T: Trajectory<N> + ?Sized>(
         return Err(TrajectoryError::BadSamplePeriod { value: dt });
     }
     let duration = trajectory.duration().max(0.0);
-    let n = (duration / dt - 1e-9).ceil().max(0.0) as usize;
+    let n = (duration / dt - 1e-9).ceil().max(0.0);
+    if !(n < MAX_SAMPLES as f64) {
+        return Err(TrajectoryError::TooMany { what: "samples", count: n + 1.0, limit: MAX_SAMPLES });
+    }
+    let n = n as usize;
     Ok((0..=n).map(|k| (k as f64 * dt, trajectory.reference(k as f64 * dt))).collect())
 }
 

@@ -30,6 +30,9 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{JointLimits, Limit, Phase, Reference, Trajectory, TrajectoryError};
 
+/// The most harmonics [`FourierTrajectory::random`] draws per joint (an exciting motion has a handful).
+pub const MAX_HARMONICS: usize = 10_000;
+
 /// One joint's series: `offset` `q_j0`, sine coefficients `a_jl` and cosine coefficients `b_jl`, `l = 1…L`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FourierJoint {
@@ -190,7 +193,7 @@ impl<const N: usize> FourierTrajectory<N> {
         Ok(self)
     }
 
-    /// A seeded random series: coefficients uniform in `±1/l` for harmonic `l`, then [`Self::scaled_to_limits`].
+    /// A seeded random series (at most [`MAX_HARMONICS`] harmonics): coefficients uniform in `±1/l` for harmonic `l`, then [`Self::scaled_to_limits`].
     pub fn random(
         base_frequency: f64,
         harmonics: usize,
@@ -200,6 +203,9 @@ impl<const N: usize> FourierTrajectory<N> {
         fraction: f64,
         seed: u64,
     ) -> Result<Self, TrajectoryError> {
+        if harmonics > MAX_HARMONICS {
+            return Err(TrajectoryError::TooMany { what: "harmonics", count: harmonics as f64, limit: MAX_HARMONICS });
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let joints = offset.map(|offset| {
             let mut draw = |l: usize| rng.random_range(-1.0..=1.0) / l as f64;

@@ -41,8 +41,8 @@ mod segment;
 
 pub use cycle::{MotionCycle, MotionCycleBuilder};
 pub use error::TrajectoryError;
-pub use export::{csv_header, sample, save_csv, save_motion_csv, write_csv, write_motion_csv};
-pub use fourier::{FourierExtremes, FourierJoint, FourierTrajectory};
+pub use export::{MAX_SAMPLES, csv_header, sample, save_csv, save_motion_csv, write_csv, write_motion_csv};
+pub use fourier::{FourierExtremes, FourierJoint, FourierTrajectory, MAX_HARMONICS};
 pub use limits::{JointLimits, Limit};
 pub use segment::{Profile, QUINTIC_CRUISE_SPEED_FRACTION, Segment};
 
