@@ -406,7 +406,7 @@ fn progress_bar(duration: f64, quiet: bool) -> indicatif::ProgressBar {
     }
     let bar = indicatif::ProgressBar::new(1000);
     let style = indicatif::ProgressStyle::with_template(&format!(
-        "{{spinner}} simulating {duration:.0} s [{{bar:40}}] {{percent:>3}}% eta {{eta}}"
+        "{{spinner}} simulating {duration} s [{{bar:40}}] {{percent:>3}}% eta {{eta}}"
     ))
     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
@@ -538,7 +538,7 @@ mod tests {
         // Principal moments (0.25, 0.1, 0.1) break 0.25 ≤ 0.1 + 0.1; a negative one breaks semi-definiteness.
         for bad in ["0.25,0,0,0.1,0,0.1", "-0.01,0,0,0.1,0,0.1", "0.1,0.2,0,0.1,0,0.1"] {
             let e = parse_payload("1", Some(bad)).expect_err(bad).to_string();
-            assert!(e.contains("--payload-inertia: ") && e.contains("the inertia of a body"), "{bad}: {e}");
+            assert!(e.contains("--payload-inertia: ") && e.contains("not the inertia of a body"), "{bad}: {e}");
         }
     }
 
@@ -549,9 +549,9 @@ mod tests {
         assert_eq!(load.inertia, [want, want, want, 0.0, 0.0, 0.0], "got {:?}", load.inertia);
         assert_eq!(load.com, [0.0; 3]);
         for (text, words) in [
-            ("0", "the payload's mass is 0; it must be a positive number of kg"),
-            ("-2", "the payload's mass is -2; it must be a positive number of kg"),
-            ("1,3,0,0", "the payload's distance of the centre of mass from the last link's frame is 3"),
+            ("0", "the payload's mass must be positive (kg), got 0.0"),
+            ("-2", "the payload's mass must be positive (kg), got -2.0"),
+            ("1,3,0,0", "the payload's distance of the centre of mass from the last link's frame must be at most 2 m"),
             ("1,2", "--payload has 2 values"),
             ("1,0,0,inf", "is not a finite number (entry 4)"),
         ] {

@@ -145,8 +145,8 @@ fn payload_cases() -> Vec<Case> {
             .within(10)
     };
     vec![
-        payload("converge: a payload of no mass", "0", &["--payload", "mass is 0.0", "positive"]),
-        payload("converge: a payload of negative mass", "-2", &["--payload", "mass is -2.0"]),
+        payload("converge: a payload of no mass", "0", &["--payload", "mass must be positive (kg), got 0.0"]),
+        payload("converge: a payload of negative mass", "-2", &["--payload", "mass must be positive (kg), got -2.0"]),
         payload("converge: a payload of NaN kg", "nan", &["--payload", "`nan` is not a finite number (entry 1)"]),
         payload("converge: a payload with units", "2kg", &["--payload", "`2kg` is not a number (entry 1)"]),
         payload("converge: a payload with two values", "1,2", &["--payload has 2 values", "MASS,CX,CY,CZ"]),
@@ -163,7 +163,7 @@ fn payload_cases() -> Vec<Case> {
         inertia(
             "converge: an inertia no body has",
             "1,0,0,0,0,0",
-            &["--payload-inertia", "the inertia of a body about its centre of mass"],
+            &["--payload-inertia", "not the inertia of a body about its centre of mass"],
         ),
         inertia("converge: an inertia of three values", "1,2,3", &["--payload-inertia has 3 values", "six"]),
         inertia(

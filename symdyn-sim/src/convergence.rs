@@ -268,7 +268,7 @@ pub enum ConvergenceError {
         estimated_seconds: f64,
     },
     /// The payload is not a body that the run can carry.
-    #[error("the payload's {what} is {value:?}; it must be {requirement}")]
+    #[error("the payload's {what} must be {requirement}, got {value:?}")]
     BadPayload {
         /// `mass`, `centre of mass`, `inertia`, …
         what: &'static str,

@@ -56,7 +56,7 @@ impl Payload {
             Err(ConvergenceError::BadPayload { what, value, requirement: requirement.to_string() })
         };
         if !(self.mass.is_finite() && self.mass > 0.0) {
-            return bad("mass", self.mass, "a positive number of kg");
+            return bad("mass", self.mass, "positive (kg)");
         }
         if let Some(c) = self.com.iter().find(|c| !c.is_finite()) {
             return bad("centre of mass", *c, "finite");
@@ -93,8 +93,8 @@ impl Payload {
             return bad(
                 "inertia",
                 m,
-                "the inertia of a body about its centre of mass: positive semi-definite with each principal moment \
-                 at most the sum of the other two",
+                "positive semi-definite with each principal moment at most the sum of the other two (this is not \
+                 the inertia of a body about its centre of mass)",
             );
         }
         Ok(())
