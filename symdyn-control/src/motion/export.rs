@@ -19,7 +19,8 @@ pub fn sample<const N: usize, T: Trajectory<N> + ?Sized>(
     }
     let duration = trajectory.duration().max(0.0);
     let n = (duration / dt - 1e-9).ceil().max(0.0);
-    if !(n < MAX_SAMPLES as f64) {
+    // Infinite for a trajectory without end or a period tiny against the duration.
+    if n.is_nan() || n >= MAX_SAMPLES as f64 {
         return Err(TrajectoryError::TooMany { what: "samples", count: n + 1.0, limit: MAX_SAMPLES });
     }
     let n = n as usize;
