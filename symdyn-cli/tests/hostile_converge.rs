@@ -312,6 +312,22 @@ fn output_cases() -> Vec<Case> {
             .args(&["converge", "puma560_3dof", "--velocity-cutoff", "50", "--duration", "0.2"])
             .succeeds(&["worst judged error"])
             .within(60),
+        Case::new("converge: a short multistep run with logs and figures of both steps")
+            .args(&[
+                "converge",
+                "puma560",
+                "--multistep",
+                "--duration",
+                "0.2",
+                "--log",
+                "{dir}/run.csv",
+                "--plot",
+                "{dir}/figs",
+                "--plot-format",
+                "svg",
+            ])
+            .succeeds(&["step 1", "step 2"])
+            .within(60),
         Case::new("converge: an empty strategy tunes everything")
             .file("s.toml", "# nothing\n")
             .args(&scara(&["--strategy", "{dir}/s.toml", "--duration", "0.2"]))

@@ -411,3 +411,30 @@ fn bad_payloads_and_bad_second_steps_are_refused_first() {
         .expect_err("step 2 too large");
     assert!(matches!(err, ConvergenceError::TooLarge { .. }) && !progressed, "{err}");
 }
+
+/// Every path reports its progress: from 0 to 1, never backwards, for a run, a payload run and both steps of the
+/// multistep procedure (whose first step ends about halfway).
+#[test]
+fn every_path_reports_its_progress_from_zero_to_one() {
+    let check = |what: &str, seen: &[f64]| {
+        assert!(seen.len() > 10, "{what}: {} reports", seen.len());
+        assert_eq!((seen[0], *seen.last().unwrap()), (0.0, 1.0), "{what}");
+        assert!(seen.windows(2).all(|w| w[0] <= w[1] && (0.0..=1.0).contains(&w[1])), "{what}: {seen:?}");
+    };
+    let mut c = scara_config();
+    c.duration = 0.2;
+    let mut seen = Vec::new();
+    convergence::run(Scara, &c, &mut |f| seen.push(f)).expect("runs");
+    check("run", &seen);
+    let mut seen = Vec::new();
+    convergence::run_payload(Scara, &c, &Payload::sphere(2.0, [0.0; 3], 0.05), &mut |f| seen.push(f)).expect("runs");
+    check("payload", &seen);
+    let gear6 = Puma560.velocity_limits().map(Drive::default_gear);
+    let mut arm = ConvergenceConfig::defaults(&Puma5603Dof, 1e-3, [gear6[0], gear6[1], gear6[2]]);
+    let mut full = ConvergenceConfig::defaults(&Puma560, 1e-3, gear6);
+    (arm.duration, full.duration) = (0.2, 0.2);
+    let mut seen = Vec::new();
+    convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &[0.0; 3], &mut |f| seen.push(f)).expect("runs");
+    check("multistep", &seen);
+    assert!(seen.contains(&0.5), "step 1 ends halfway: {seen:?}");
+}
