@@ -43,6 +43,20 @@
 //! 5. **Report**: the paper's table (real, estimated, `100·real/estimated`), the judged errors, the largest
 //!    tracking error per joint, the saturated samples, and the log; [`report::run_table`] prints it.
 //!
+//! # What is refused before the run
+//!
+//! [`ConvergenceConfig::check`] (called first by [`run`], [`run_payload`] and, for both steps, [`run_multistep`])
+//! refuses in microseconds what could not run or would not end: a sampling period longer than the run
+//! ([`ConvergenceError::PeriodLongerThanRun`]) or with fewer than [`SAMPLES_PER_PERIOD`] samples per period of the
+//! Fourier motion's fastest harmonic ([`ConvergenceError::PeriodTooLong`]); a scale outside [`SCALE_RANGE`]; a
+//! velocity filter below that harmonic; and a run larger than [`ConvergenceConfig::budget`]
+//! ([`ConvergenceError::TooLarge`], with the samples, the log's memory, the integration steps and a wall time
+//! estimated from the model's functions timed on the spot). The log is bounded by refusing, not by decimating it:
+//! it is the run's record (its CSV promises every sampling instant, and the report's tracking errors and saturation
+//! counts are read from it), so a thinned log would change what they mean without saying so. [`Payload::validate`]
+//! refuses a load that is no body, and [`run_payload`] one heavier than [`payload::MAX_PAYLOAD_RATIO`] × the
+//! robot.
+//!
 //! # The defaults ([`ConvergenceConfig::defaults`]) and what each one is for
 //!
 //! Measured on the SCARA (`T_s` = 5 ms) and the 3-DOF PUMA 560 (1 ms) from 5× estimates, 60 s simulated, worst
