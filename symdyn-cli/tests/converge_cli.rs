@@ -20,7 +20,7 @@ fn assert_figures(dir: &Path, prefix: &str) {
 
 /// Parses stdout as exactly one JSON value and checks that it is the documented object for `robot` with `joints`
 /// tracking errors and `seconds` simulated, its rows exactly `name, real, estimated, accuracy_percent` with the
-/// paper's accuracy; returns the rows.
+/// paper's accuracy (no `accuracy_percent` where the real or the estimated value is 0); returns the rows.
 fn documented_object(out: &Output, robot: &str, joints: usize, seconds: f64) -> Vec<serde_json::Value> {
     assert!(out.status.success(), "converge failed:\n{}", stderr(out));
     let text = stdout(out);
@@ -35,11 +35,13 @@ fn documented_object(out: &Output, robot: &str, joints: usize, seconds: f64) -> 
     for p in &parameters {
         let mut keys: Vec<&str> = p.as_object().expect("row").keys().map(String::as_str).collect();
         keys.sort_unstable();
-        assert_eq!(keys, ["accuracy_percent", "estimated", "name", "real"]);
         let (real, estimated) = (p["real"].as_f64().unwrap(), p["estimated"].as_f64().unwrap());
-        match p["accuracy_percent"].as_f64() {
-            Some(a) => assert!((a - 100.0 * real / estimated).abs() <= 1e-9 * a.abs().max(1.0), "{p}"),
-            None => assert!(real == 0.0 || estimated == 0.0, "accuracy null only where a value is 0: {p}"),
+        if real == 0.0 || estimated == 0.0 {
+            assert_eq!(keys, ["estimated", "name", "real"], "no accuracy where a value is 0: {p}");
+        } else {
+            assert_eq!(keys, ["accuracy_percent", "estimated", "name", "real"]);
+            let a = p["accuracy_percent"].as_f64().expect("a number");
+            assert!((a - 100.0 * real / estimated).abs() <= 1e-9 * a.abs().max(1.0), "{p}");
         }
     }
     assert_eq!(value["max_tracking_error"].as_array().map(Vec::len), Some(joints), "{value}");

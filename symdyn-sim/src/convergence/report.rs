@@ -33,7 +33,9 @@ pub struct JsonRow {
     pub real: f64,
     /// The estimate at the end of the run.
     pub estimated: f64,
-    /// `100 · real / estimated`; `None` (JSON `null`) where either is 0.
+    /// `100 · real / estimated`; `None` where either is 0 (the JSON row then has no `accuracy_percent`: the output
+    /// never holds `null`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub accuracy_percent: Option<f64>,
 }
 
