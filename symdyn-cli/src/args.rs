@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use symdyn::robot::Robot;
 use symdyn::robot::urdf::{OffChain, UrdfOptions};
 
@@ -43,8 +43,8 @@ impl RobotArgs {
     /// Loads the robot, printing each warning of the description to stderr as one `warning: …` line.
     pub fn load(&self) -> Result<Robot> {
         let options = self.urdf_options()?;
-        let (robot, warnings) =
-            Robot::load_with(&self.robot, &options).with_context(|| format!("cannot load robot `{}`", self.robot))?;
+        // The description's error names the file (or the name asked for) already: no context that repeats it.
+        let (robot, warnings) = Robot::load_with(&self.robot, &options).map_err(anyhow::Error::new)?;
         for warning in &warnings {
             // `Warning`'s Display already starts with `warning: ` and names the file.
             crate::note!("{}", single_line(&warning.to_string()));

@@ -2,8 +2,9 @@
 
 use std::io::Write;
 
-use anyhow::{Context, Result};
-use symdyn::codegen::{CodegenOptions, generate, render_file};
+use anyhow::{Result, anyhow};
+use symdyn::codegen::{CodegenError, CodegenOptions, generate, render_file};
+use symdyn::robot::Robot;
 
 use crate::args::RobotArgs;
 use crate::output::{Outputs, write_atomic};
@@ -36,7 +37,18 @@ pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
     Outputs::new().input(&args.robot.robot).output("--output", args.output.as_deref()).check()?;
     let robot = args.robot.load()?;
     let options = CodegenOptions { type_name: args.type_name.clone(), no_std: args.no_std };
-    let generated = generate(&robot, &options).context("cannot generate the model")?;
+    let generated = generate(&robot, &options).map_err(|e| match e {
+        CodegenError::RobotNameNotAType { .. } => {
+            let written = if Robot::is_urdf_spec(&args.robot.robot) {
+                format!("<robot name=\"{}\">", robot.name)
+            } else {
+                format!("name = \"{}\"", robot.name)
+            };
+            anyhow!("cannot generate the model: {e} (the name comes from `{written}` in the description); `--type-name NAME` chooses another")
+        }
+        // The message of `e` holds its causes: no chain that would repeat them.
+        other => anyhow!("cannot generate the model: {other}"),
+    })?;
     // Formatting the code is most of the time on big models: only when it is written somewhere.
     if args.output.is_some() || !args.stats {
         let code = render_file(&generated, &gen_command(args));

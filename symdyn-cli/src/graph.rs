@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use anyhow::{Context, Result};
+use anyhow::{Result, anyhow};
 use symdyn::dynamics::NumericModel;
 use symdyn::params::graph::numeric_parameter_graph;
 use symdyn::params::grouping::{GroupingOptions, group_parameters};
@@ -34,10 +34,10 @@ pub struct GraphArgs {
 /// Computes the closed-form base parameters and prints their graph, read off the numeric model.
 pub fn run(args: &GraphArgs, out: &mut impl Write) -> Result<()> {
     let robot = args.robot.load()?;
-    let model = NumericModel::new(&robot).context("cannot set up the model")?;
+    let model = NumericModel::new(&robot).map_err(|e| anyhow!("cannot set up the model: {e}"))?;
     let grouping =
-        group_parameters(&model, &robot, &GroupingOptions::default()).context("cannot group the parameters")?;
-    let graph = numeric_parameter_graph(&model, &robot, &grouping).context("cannot evaluate the model")?;
+        group_parameters(&model, &robot, &GroupingOptions::default()).map_err(|e| anyhow!("cannot group the parameters: {e}"))?;
+    let graph = numeric_parameter_graph(&model, &robot, &grouping).map_err(|e| anyhow!("cannot evaluate the model: {e}"))?;
     let text = match args.format {
         Format::Text => graph.to_text(),
         Format::Dot => graph.to_dot(),

@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use anyhow::{Context, Result};
+use anyhow::{Result, anyhow};
 use serde::Serialize;
 use symdyn::dynamics::NumericModel;
 use symdyn::expr::poly_to_string;
@@ -42,13 +42,13 @@ struct Document {
 /// Sets up the model, computes both reductions and prints the base parameters.
 pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
     let robot = args.robot.load()?;
-    let model = NumericModel::new(&robot).context("cannot set up the model")?;
-    let base = base_parameters(&model, &robot).context("cannot compute the base parameters")?;
+    let model = NumericModel::new(&robot).map_err(|e| anyhow!("cannot set up the model: {e}"))?;
+    let base = base_parameters(&model, &robot).map_err(|e| anyhow!("cannot compute the base parameters: {e}"))?;
     // `inertial_base`: the same model with its drive terms removed, reduced numerically.
     let rigid = robot.without_drives();
-    let rigid_model = NumericModel::new(&rigid).context("cannot set up the rigid-body model")?;
+    let rigid_model = NumericModel::new(&rigid).map_err(|e| anyhow!("cannot set up the rigid-body model: {e}"))?;
     let inertial = numeric_base_parameters(&rigid_model, &rigid, &BaseOptions::default())
-        .context("cannot reduce the rigid-body model")?;
+        .map_err(|e| anyhow!("cannot reduce the rigid-body model: {e}"))?;
     for note in &base.agreement.notes {
         crate::note!("warning: {note}; the numeric reduction decides");
     }

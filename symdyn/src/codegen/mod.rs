@@ -87,6 +87,18 @@ pub enum CodegenError {
     /// The requested type name is not a Rust identifier.
     #[error("`{0}` is not a valid Rust type name")]
     TypeName(String),
+    /// No type name was given and the robot's name in CamelCase is not a Rust identifier (`self` gives `Self`, a
+    /// keyword).
+    #[error(
+        "the generated type is named after the robot, and the robot name `{robot}` gives `{type_name}`, which is not \
+         a valid Rust type name (a keyword, or not an identifier): rename the robot or give another type name"
+    )]
+    RobotNameNotAType {
+        /// The robot's name, as in its description.
+        robot: String,
+        /// Its CamelCase.
+        type_name: String,
+    },
 }
 
 /// The robot's name in CamelCase: `puma560_3dof` → `Puma5603Dof`.
@@ -333,7 +345,10 @@ fn drop_negligible(chain: &mut [JointFrame], gravity: &mut [f64; 3]) -> Option<D
 pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, CodegenError> {
     let type_name = options.type_name.clone().unwrap_or_else(|| camel_case(&robot.name));
     if !valid_type_name(&type_name) {
-        return Err(CodegenError::TypeName(type_name));
+        return Err(match options.type_name {
+            Some(_) => CodegenError::TypeName(type_name),
+            None => CodegenError::RobotNameNotAType { robot: robot.name.clone(), type_name },
+        });
     }
     let Built { graph: g, functions, model, grouping, largest_dropped } = build(robot)?;
     let (n, b, p) = (model.dof(), grouping.parameters.len(), model.layout.len());

@@ -128,9 +128,9 @@ pub struct LinkSpec {
     pub name: Option<String>,
     /// Mass (kg).
     pub mass: f64,
-    /// Centre of mass in the link frame (m).
-    #[serde(default)]
-    pub com: [f64; 3],
+    /// Centre of mass in the link frame (m), exactly 3 entries (checked when the description is built, so that the
+    /// message names the joint).
+    pub com: Option<Vec<f64>>,
     /// Inertia tensor.
     pub inertia: InertiaSpec,
 }
@@ -206,8 +206,8 @@ pub struct JointSpec {
     /// DH θ (offset for revolute joints).
     #[serde(default)]
     pub theta: Option<GeomSpec>,
-    /// Position limits.
-    pub position_limits: Option<[f64; 2]>,
+    /// Position limits, exactly 2 entries (checked when the description is built).
+    pub position_limits: Option<Vec<f64>>,
     /// Velocity limit.
     pub velocity_limit: Option<f64>,
     /// Acceleration limit.
@@ -238,8 +238,8 @@ pub struct RobotSpec {
     pub description: Option<String>,
     /// DH convention.
     pub convention: ConventionSpec,
-    /// Gravity vector in the base frame.
-    pub gravity: Option<[GeomSpec; 3]>,
+    /// Gravity vector in the base frame, exactly 3 entries (checked when the description is built).
+    pub gravity: Option<Vec<GeomSpec>>,
     /// The drive terms in the model.
     pub drive_terms: Option<Vec<String>>,
     /// The joints, base outwards (none given is reported as a robot-level error, not a syntax error).
@@ -286,7 +286,14 @@ fn build(spec: &RobotSpec, file: &str) -> Result<(Robot, Vec<Warning>), Descript
     };
     let gravity = match &spec.gravity {
         None => [Geom::num(0.0), Geom::num(0.0), Geom::num(-9.81)],
-        Some([x, y, z]) => {
+        Some(entries) => {
+            let [x, y, z] = entries.as_slice() else {
+                return Err(robot_field(
+                    file,
+                    "gravity",
+                    format!("must have exactly 3 entries [x, y, z] (m/s², base frame), got {}", entries.len()),
+                ));
+            };
             let entry = |axis: &str, g: &GeomSpec| {
                 geom(g, Quantity::Acceleration).map_err(|m| robot_field(file, "gravity", format!("{axis} entry: {m}")))
             };
@@ -403,7 +410,16 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
         JointKind::Revolute => ((-std::f64::consts::PI, std::f64::consts::PI), 2.0 * std::f64::consts::PI),
         JointKind::Prismatic => ((-1.0, 1.0), 1.0),
     };
-    let (lower, upper) = js.position_limits.map_or(default_position, |[l, u]| (l, u));
+    let (lower, upper) = match js.position_limits.as_deref() {
+        None => default_position,
+        Some(&[l, u]) => (l, u),
+        Some(other) => {
+            return Err(ctx.invalid(
+                "position_limits",
+                format!("must have exactly 2 entries [lower, upper], got {}", other.len()),
+            ));
+        }
+    };
     if !lower.is_finite() || !upper.is_finite() {
         return Err(ctx.invalid("position_limits", format!("limits must be finite numbers, got [{lower}, {upper}]")));
     }
@@ -442,7 +458,17 @@ fn finite(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, Description
 
 fn link(l: &LinkSpec, ctx: &LinkContext<'_>) -> Result<(StandardInertia, Vec<Warning>), DescriptionError> {
     non_negative(ctx, "link.mass", l.mass)?;
-    for (axis, c) in ["x", "y", "z"].iter().zip(l.com) {
+    let com = match l.com.as_deref() {
+        None => [0.0; 3],
+        Some(&[x, y, z]) => [x, y, z],
+        Some(other) => {
+            return Err(ctx.invalid(
+                "link.com",
+                format!("must have exactly 3 entries [x, y, z] (m, link frame), got {}", other.len()),
+            ));
+        }
+    };
+    for (axis, c) in ["x", "y", "z"].iter().zip(com) {
         finite(ctx, &format!("link.com.{axis}"), c)?;
     }
     let i = &l.inertia;
@@ -451,9 +477,9 @@ fn link(l: &LinkSpec, ctx: &LinkContext<'_>) -> Result<(StandardInertia, Vec<War
     }
     let tensor = [[i.xx, i.xy, i.xz], [i.xy, i.yy, i.yz], [i.xz, i.yz, i.zz]];
     let (standard, about_com) = match i.about {
-        InertiaAbout::Com => (StandardInertia::from_com(l.mass, l.com, tensor), tensor),
+        InertiaAbout::Com => (StandardInertia::from_com(l.mass, com, tensor), tensor),
         InertiaAbout::Origin => {
-            let s = StandardInertia::from_origin(l.mass, l.com, tensor);
+            let s = StandardInertia::from_origin(l.mass, com, tensor);
             (s, s.inertia_com())
         }
     };
@@ -585,6 +611,8 @@ fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
                 Err(format!(
                     "symbol name `{symbol}` is not an identifier (letters, digits and _, not starting with a digit)"
                 ))
+            } else if let Some(reason) = reserved_symbol(symbol) {
+                Err(format!("symbol name `{symbol}` is reserved: {reason}; choose another name (e.g. `len_{symbol}`)"))
             } else if !value.is_finite() {
                 Err(format!("the value of symbol `{symbol}` must be a finite number, got {value}"))
             } else {
@@ -592,6 +620,44 @@ fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
             }
         }
     }
+}
+
+/// Why a symbol name would make the printed model ambiguous, if it would: the names the model printer gives the
+/// variables (`S2` = sin q2, `C1`, `q3`, `qd1`, `qdd1`, `qrd1`, `qrdd1`, `sgn1`, and `p1`, `s1` for unnamed
+/// parameters and symbols), the standard parameters (`XX1` … `M1`, `IA1`, `FV1`, `FC1`, `FO1`), the base parameters
+/// (`ZZR1`, `MXR2`, …) and `pi`.
+pub fn reserved_symbol(name: &str) -> Option<String> {
+    if name.eq_ignore_ascii_case("pi") {
+        return Some("`pi` is the number π in the description's expressions".to_string());
+    }
+    let digits = name.chars().rev().take_while(|c| c.is_ascii_digit()).count();
+    if digits == 0 || digits == name.len() {
+        return None;
+    }
+    let (head, index) = name.split_at(name.len() - digits);
+    let printer = match head {
+        "S" => Some(format!("the model printer writes sin q{index} as `S{index}`")),
+        "C" => Some(format!("the model printer writes cos q{index} as `C{index}`")),
+        "q" | "qd" | "qdd" | "qrd" | "qrdd" => {
+            Some(format!("the model printer names the joint position, velocity and acceleration variables `{head}{index}`"))
+        }
+        "sgn" => Some(format!("the model printer writes sign(qd{index}) as `sgn{index}`")),
+        "p" | "s" => Some(format!("the model printer names unnamed parameters and symbols `{head}{index}`")),
+        _ => None,
+    };
+    if printer.is_some() {
+        return printer;
+    }
+    let parameter = |h: &str| super::INERTIAL_NAMES.contains(&h) || ["IA", "FV", "FC", "FO"].contains(&h);
+    if parameter(head) {
+        return Some(format!("`{name}` is the name of a standard parameter of joint/link {index}"));
+    }
+    if let Some(h) = head.strip_suffix('R')
+        && parameter(h)
+    {
+        return Some(format!("`{name}` is the name of a base parameter of link {index}"));
+    }
+    None
 }
 
 fn is_identifier(s: &str) -> bool {

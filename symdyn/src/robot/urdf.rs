@@ -144,9 +144,12 @@ pub fn from_urdf_str(
     origin: &str,
     options: &UrdfOptions,
 ) -> Result<(Robot, Vec<Warning>), DescriptionError> {
-    let malformed = |e: &dyn std::fmt::Display| urdf_error(origin, format!("malformed URDF: {e}"));
-    let dynamics_only = urdf_prefilter::prefilter(text).map_err(|e| malformed(&e))?;
-    let mut urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| malformed(&e))?;
+    let dynamics_only = urdf_prefilter::prefilter(text).map_err(|e| urdf_error(origin, e.to_string()))?;
+    let mut urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| {
+        // serde's messages carry a `custom: ` that says nothing to a reader.
+        let message = e.to_string();
+        urdf_error(origin, format!("malformed URDF: {}", message.strip_prefix("custom: ").unwrap_or(&message)))
+    })?;
     let snapped = snap_published_numbers(&mut urdf);
     let tree = Tree::new(&urdf, origin)?;
     let base = tree.base(options.base.as_deref())?;
@@ -574,7 +577,16 @@ impl Import<'_, '_> {
         // Links before the first movable joint belong to the base: not part of the model.
         let Some(t) = target else { return Ok(()) };
         let body = self.link_inertia(link)?.transformed(&at.rotation, at.translation);
-        self.joints[t].inertia = self.joints[t].inertia.plus(&body);
+        let merged = self.joints[t].inertia.plus(&body);
+        if merged.0.iter().any(|p| !p.is_finite()) {
+            return Err(self.err(format!(
+                "link \"{}\": merged into link \"{}\", its inertial parameters overflow: the numbers of its \
+                 <inertial> or of the <origin> of the joints leading to it are too large",
+                self.tree.name(link),
+                self.joints[t].link_name
+            )));
+        }
+        self.joints[t].inertia = merged;
         Ok(())
     }
 
@@ -593,6 +605,13 @@ impl Import<'_, '_> {
             ));
         }
         let inertia = self.link_inertia(child)?;
+        if origin.rotation.iter().flatten().chain(&origin.translation).any(|x| !x.is_finite()) {
+            return Err(self.err(format!(
+                "joint \"{}\": <origin>: the pose of the joint frame (with the fixed joints before it) overflows: \
+                 its numbers are too large",
+                joint.name
+            )));
+        }
         Ok(Joint {
             name: joint.name.clone(),
             link_name: self.tree.name(child).to_string(),
@@ -673,7 +692,12 @@ impl Import<'_, '_> {
         if tensor.iter().flatten().any(|v| !v.is_finite()) {
             return Err(self.err(format!("link `{name}`: the inertia tensor has a non-finite entry")));
         }
-        let moments = principal_moments(&tensor);
+        let moments = principal_moments(&tensor).ok_or_else(|| {
+            self.err(format!(
+                "link \"{name}\": <inertial><inertia>: the principal moments cannot be computed: the entries are too \
+                 large"
+            ))
+        })?;
         let scale: f64 = moments.iter().map(|m| m.abs()).sum();
         // Rounding tolerance of the eigenvalue computation (and of published data given to a few digits).
         let tol = 1e-9 * scale;
@@ -696,7 +720,14 @@ impl Import<'_, '_> {
             ));
         }
         let frame = pose(&inertial.origin);
-        Ok(StandardInertia::from_com(mass, [0.0; 3], tensor).transformed(&frame.rotation, frame.translation))
+        let standard = StandardInertia::from_com(mass, [0.0; 3], tensor).transformed(&frame.rotation, frame.translation);
+        if standard.0.iter().any(|p| !p.is_finite()) {
+            return Err(self.err(format!(
+                "link \"{name}\": <inertial>: the inertial parameters about the link frame overflow: the mass, \
+                 inertia or <origin xyz> are too large"
+            )));
+        }
+        Ok(standard)
     }
 
     fn warn_unused_lock_positions(&mut self) {
@@ -708,11 +739,15 @@ impl Import<'_, '_> {
     }
 }
 
-/// The eigenvalues of a symmetric 3×3 tensor, ascending.
-fn principal_moments(t: &[[f64; 3]; 3]) -> [f64; 3] {
+/// The eigenvalues of a symmetric 3×3 tensor, ascending; `None` when the solver does not converge or overflows
+/// (entries near the largest double): an iteration cap, because an unbounded solve on such input need not end.
+fn principal_moments(t: &[[f64; 3]; 3]) -> Option<[f64; 3]> {
     let m = nalgebra::Matrix3::from_fn(|r, c| t[r][c]);
-    let e = m.symmetric_eigenvalues();
+    let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 1000)?.eigenvalues;
     let mut v = [e[0], e[1], e[2]];
+    if v.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
     v.sort_by(f64::total_cmp);
-    v
+    Some(v)
 }
