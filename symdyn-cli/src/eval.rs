@@ -74,7 +74,35 @@ pub fn evaluate(model: &NumericModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Res
     let coriolis = c.iter().map(|row| row.iter().zip(qd).map(|(cij, qdj)| cij * qdj).sum()).collect();
     let gravity = model.gravity_torques(q, params)?;
     let tau = model.inverse_dynamics(q, qd, qdd, params)?;
-    Ok(Evaluation { dof: model.dof(), mass_matrix, coriolis, gravity, tau })
+    let evaluation = Evaluation { dof: model.dof(), mass_matrix, coriolis, gravity, tau };
+    evaluation.check_finite()?;
+    Ok(evaluation)
+}
+
+impl Evaluation {
+    /// An error naming the first quantity and entry that is not finite: finite inputs can still overflow (velocities
+    /// of 1e200 square to infinity), and no result is printed with `null` or `inf` in it.
+    fn check_finite(&self) -> Result<()> {
+        let matrix = self.mass_matrix.iter().enumerate().flat_map(|(i, row)| {
+            row.iter().enumerate().map(move |(j, &x)| (x, format!("the mass matrix H(q), entry ({}, {})", i + 1, j + 1)))
+        });
+        let vector = |values: &[f64], what: &str| -> Vec<(f64, String)> {
+            values.iter().enumerate().map(|(i, &x)| (x, format!("{what}, joint {}", i + 1))).collect()
+        };
+        let all = matrix
+            .chain(vector(&self.coriolis, "the Coriolis torques C(q, qd) qd"))
+            .chain(vector(&self.gravity, "the gravity torques D(q)"))
+            .chain(vector(&self.tau, "the inverse-dynamics torques tau"));
+        for (x, what) in all {
+            if !x.is_finite() {
+                anyhow::bail!(
+                    "{what} is not finite ({x}, an overflow) at this state: the values of --q, --qd, --qdd or of the \
+                     description are too large"
+                );
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Numbers in the text tables: fixed 6 decimals.

@@ -77,6 +77,17 @@ pub enum DhConvention {
     Modified,
 }
 
+/// The largest magnitude a number of a description may have. Far beyond any physical robot (a mass of 10³⁰ kg, a
+/// length of 10³⁰ m), and small enough that the products the model forms (a mass times lengths squared times
+/// velocities squared, summed over a chain) stay finite: a number beyond it is an error naming its place, not a
+/// model that evaluates to infinity.
+pub const MAX_MAGNITUDE: f64 = 1e30;
+
+/// Whether `x` is a usable number of a description: finite and within [`MAX_MAGNITUDE`].
+pub fn is_usable_number(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_MAGNITUDE
+}
+
 /// The relative rounding below which a published number is taken as exact: an angle within `ROUNDING · max(1, |kπ/2|)`
 /// of a multiple `kπ/2` of a right angle is that multiple, a vector component within `ROUNDING` of the vector's length
 /// is zero.

@@ -64,8 +64,8 @@ use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 use super::validate::{self, LinkContext};
 use super::{
-    DescriptionError, DhConvention, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot,
-    StandardInertia, Warning,
+    DescriptionError, DhConvention, MAX_MAGNITUDE, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot,
+    StandardInertia, Warning, is_usable_number,
 };
 
 /// A number, a `k*pi/n` angle expression, or a named symbol with a value.
@@ -420,8 +420,11 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
             ));
         }
     };
-    if !lower.is_finite() || !upper.is_finite() {
-        return Err(ctx.invalid("position_limits", format!("limits must be finite numbers, got [{lower}, {upper}]")));
+    if !is_usable_number(lower) || !is_usable_number(upper) {
+        return Err(ctx.invalid(
+            "position_limits",
+            format!("limits must be finite numbers of magnitude at most {MAX_MAGNITUDE:e}, got [{lower}, {upper}]"),
+        ));
     }
     if lower >= upper {
         return Err(
@@ -437,23 +440,27 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
 }
 
 fn positive(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
-    if v.is_finite() && v > 0.0 {
+    if is_usable_number(v) && v > 0.0 {
         Ok(v)
     } else {
-        Err(ctx.invalid(field, format!("must be a finite number > 0, got {v}")))
+        Err(ctx.invalid(field, format!("must be a finite number > 0 (at most {MAX_MAGNITUDE:e}), got {v}")))
     }
 }
 
 fn non_negative(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
-    if v.is_finite() && v >= 0.0 {
+    if is_usable_number(v) && v >= 0.0 {
         Ok(v)
     } else {
-        Err(ctx.invalid(field, format!("must be a finite number ≥ 0, got {v}")))
+        Err(ctx.invalid(field, format!("must be a finite number ≥ 0 (at most {MAX_MAGNITUDE:e}), got {v}")))
     }
 }
 
 fn finite(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
-    if v.is_finite() { Ok(v) } else { Err(ctx.invalid(field, format!("must be a finite number, got {v}"))) }
+    if is_usable_number(v) {
+        Ok(v)
+    } else {
+        Err(ctx.invalid(field, format!("must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, got {v}")))
+    }
 }
 
 fn link(l: &LinkSpec, ctx: &LinkContext<'_>) -> Result<(StandardInertia, Vec<Warning>), DescriptionError> {
@@ -494,10 +501,13 @@ fn drive(spec: Option<&DriveSpec>, ctx: &LinkContext<'_>) -> Result<Drive, Descr
     let Some(s) = spec else {
         return Ok(Drive::default());
     };
-    if let Some(g) = s.gear_ratio.filter(|g| !g.is_finite() || *g == 0.0) {
+    if let Some(g) = s.gear_ratio.filter(|g| !is_usable_number(*g) || *g == 0.0) {
         return Err(ctx.invalid(
             "drive.gear_ratio",
-            format!("must be a finite nonzero number (motor velocity / joint velocity), got {g}"),
+            format!(
+                "must be a finite nonzero number of magnitude at most {MAX_MAGNITUDE:e} (motor velocity / joint \
+                 velocity), got {g}"
+            ),
         ));
     }
     let rotor_inertia = s.rotor_inertia.map(|v| non_negative(ctx, "drive.rotor_inertia", v)).transpose()?;
@@ -545,7 +555,7 @@ fn drive(spec: Option<&DriveSpec>, ctx: &LinkContext<'_>) -> Result<Drive, Descr
             reflect.map_or(c, |g| g.abs() * c)
         }
         Some(CoulombSpec::Asymmetric([cp, cn])) => {
-            if !(cp.is_finite() && cn.is_finite() && cp >= 0.0 && cn <= 0.0) {
+            if !(is_usable_number(cp) && is_usable_number(cn) && cp >= 0.0 && cn <= 0.0) {
                 return Err(ctx.invalid(
                     "drive.coulomb",
                     format!(
@@ -601,8 +611,8 @@ impl Quantity {
 /// A geometric entry; the error is a message without the location (the caller names the field).
 fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
     match spec {
-        GeomSpec::Number(v) if v.is_finite() => Ok(Geom::num(*v)),
-        GeomSpec::Number(v) => Err(format!("must be a finite number, got {v}")),
+        GeomSpec::Number(v) if is_usable_number(*v) => Ok(Geom::num(*v)),
+        GeomSpec::Number(v) => Err(format!("must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, got {v}")),
         GeomSpec::Expr(text) => parse_expr(text, q)
             .map(Geom::num)
             .ok_or_else(|| format!("cannot read `{text}` as {}: {}", q.noun(), q.forms())),
@@ -613,8 +623,11 @@ fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
                 ))
             } else if let Some(reason) = reserved_symbol(symbol) {
                 Err(format!("symbol name `{symbol}` is reserved: {reason}; choose another name (e.g. `len_{symbol}`)"))
-            } else if !value.is_finite() {
-                Err(format!("the value of symbol `{symbol}` must be a finite number, got {value}"))
+            } else if !is_usable_number(*value) {
+                Err(format!(
+                    "the value of symbol `{symbol}` must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, \
+                     got {value}"
+                ))
             } else {
                 Ok(Geom::sym(symbol, *value))
             }
@@ -702,7 +715,7 @@ fn unsigned_number(s: &str) -> Option<f64> {
     if !(first.is_ascii_digit() || first == '.') || !s.chars().all(|c| c.is_ascii_digit() || ".e+-".contains(c)) {
         return None;
     }
-    s.parse::<f64>().ok().filter(|v| v.is_finite())
+    s.parse::<f64>().ok().filter(|v| is_usable_number(*v))
 }
 
 impl<'de> Deserialize<'de> for GeomSpec {

@@ -401,7 +401,16 @@ impl Check<'_> {
         for (k, entry) in entries.iter().enumerate() {
             let which = if count == 1 { String::new() } else { format!("entry {} of `{value}`: ", k + 1) };
             match entry.parse::<f64>() {
-                Ok(x) if x.is_finite() => {}
+                Ok(x) if super::is_usable_number(x) => {}
+                Ok(x) if x.is_finite() => {
+                    return Err(self.error(
+                        key,
+                        format!(
+                            "{which}`{entry}` is too large (magnitude beyond {:e}, which no physical robot has)",
+                            super::MAX_MAGNITUDE
+                        ),
+                    ));
+                }
                 Ok(_) if entry.to_ascii_lowercase().contains("nan") || entry.to_ascii_lowercase().contains("inf") => {
                     return Err(self.error(key, format!("{which}`{entry}` is not a finite number")));
                 }
