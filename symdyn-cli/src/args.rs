@@ -79,6 +79,34 @@ impl RobotArgs {
     }
 }
 
+/// The default of `--max-joints` for `gen`, `params` and `graph`, whose derivations grow with about the fourth power
+/// of the number of joints (measured on general chains in a debug build on 2 busy cores: 6 s at 10 joints, 1–2 min
+/// at 20; a release build is about 10 times faster).
+pub const DEFAULT_MAX_JOINTS: usize = 40;
+
+/// The default of `--max-joints` for `eval`, whose recursions are cheaper (0.1 s at 10 joints, 15 s at 40 in a debug
+/// build).
+pub const DEFAULT_MAX_JOINTS_EVAL: usize = 100;
+
+/// Refuses a robot with more than `limit` joints before `what` (a noun phrase: "the base parameters") is computed,
+/// and says on standard error that a long chain takes a while.
+///
+/// The error names the robot, its size, the limit and the option that raises it.
+pub fn check_chain_length(robot: &Robot, limit: usize, what: &str) -> Result<()> {
+    let n = robot.dof();
+    if n > limit {
+        bail!(
+            "`{}` has {n} joints, more than --max-joints {limit}: computing {what} of a chain this long would take very long \
+             (the time grows with about the fourth power of the number of joints); --max-joints {n} raises the limit",
+            robot.name
+        );
+    }
+    if n > 20 {
+        crate::note!("note: `{}` has {n} joints: computing {what} of a chain this long takes minutes", robot.name);
+    }
+    Ok(())
+}
+
 /// `a`, `a and b`, `a, b and c`.
 fn join_and(items: &[&str]) -> String {
     match items {

@@ -16,6 +16,9 @@ pub struct EvalArgs {
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints).
+    #[arg(long, value_name = "N", default_value_t = crate::args::DEFAULT_MAX_JOINTS_EVAL)]
+    pub max_joints: usize,
     /// Joint positions, comma-separated, one per joint (rad or m), e.g. `--q=-0.1,0.2,0`.
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
@@ -52,6 +55,7 @@ pub struct Evaluation {
 pub fn run(args: &EvalArgs, out: &mut impl Write) -> Result<()> {
     let loaded = args.robot.load()?;
     let robot = if args.no_drives { loaded.without_drives() } else { loaded };
+    crate::args::check_chain_length(&robot, args.max_joints, "the evaluation")?;
     let q = joint_vector("--q", &args.q, &robot)?;
     let qd = joint_vector("--qd", &args.qd, &robot)?;
     let qdd = joint_vector("--qdd", &args.qdd, &robot)?;
@@ -84,7 +88,9 @@ impl Evaluation {
     /// of 1e200 square to infinity), and no result is printed with `null` or `inf` in it.
     fn check_finite(&self) -> Result<()> {
         let matrix = self.mass_matrix.iter().enumerate().flat_map(|(i, row)| {
-            row.iter().enumerate().map(move |(j, &x)| (x, format!("the mass matrix H(q), entry ({}, {})", i + 1, j + 1)))
+            row.iter()
+                .enumerate()
+                .map(move |(j, &x)| (x, format!("the mass matrix H(q), entry ({}, {})", i + 1, j + 1)))
         });
         let vector = |values: &[f64], what: &str| -> Vec<(f64, String)> {
             values.iter().enumerate().map(|(i, &x)| (x, format!("{what}, joint {}", i + 1))).collect()

@@ -15,6 +15,9 @@ pub struct GenArgs {
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints).
+    #[arg(long, value_name = "N", default_value_t = crate::args::DEFAULT_MAX_JOINTS)]
+    pub max_joints: usize,
     /// Write the code to this file instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<std::path::PathBuf>,
@@ -36,6 +39,7 @@ pub struct GenArgs {
 pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
     Outputs::new().input(&args.robot.robot).output("--output", args.output.as_deref()).check()?;
     let robot = args.robot.load()?;
+    crate::args::check_chain_length(&robot, args.max_joints, "the generated code")?;
     let options = CodegenOptions { type_name: args.type_name.clone(), no_std: args.no_std };
     let generated = generate(&robot, &options).map_err(|e| match e {
         CodegenError::RobotNameNotAType { .. } => {

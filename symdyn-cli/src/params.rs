@@ -17,6 +17,9 @@ pub struct ParamsArgs {
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints).
+    #[arg(long, value_name = "N", default_value_t = crate::args::DEFAULT_MAX_JOINTS)]
+    pub max_joints: usize,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -42,6 +45,7 @@ struct Document {
 /// Sets up the model, computes both reductions and prints the base parameters.
 pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
     let robot = args.robot.load()?;
+    crate::args::check_chain_length(&robot, args.max_joints, "the base parameters")?;
     let model = NumericModel::new(&robot).map_err(|e| anyhow!("cannot set up the model: {e}"))?;
     let base = base_parameters(&model, &robot).map_err(|e| anyhow!("cannot compute the base parameters: {e}"))?;
     // `inertial_base`: the same model with its drive terms removed, reduced numerically.

@@ -59,7 +59,8 @@ fn number_spans(text: &str) -> Vec<(usize, usize)> {
     let mut spans = Vec::new();
     let mut k = 0;
     while k < bytes.len() {
-        let starts = bytes[k].is_ascii_digit() && (k == 0 || !bytes[k - 1].is_ascii_alphanumeric() && bytes[k - 1] != b'_');
+        let starts =
+            bytes[k].is_ascii_digit() && (k == 0 || !bytes[k - 1].is_ascii_alphanumeric() && bytes[k - 1] != b'_');
         if !starts {
             k += 1;
             continue;

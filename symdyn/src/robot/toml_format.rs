@@ -64,8 +64,8 @@ use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 use super::validate::{self, LinkContext};
 use super::{
-    DescriptionError, DhConvention, MAX_MAGNITUDE, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot,
-    StandardInertia, Warning, is_usable_number,
+    DescriptionError, DhConvention, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, MAX_MAGNITUDE,
+    Robot, StandardInertia, Warning, is_usable_number,
 };
 
 /// A number, a `k*pi/n` angle expression, or a named symbol with a value.
@@ -253,6 +253,8 @@ pub struct RobotSpec {
 /// [`DescriptionError::InvalidField`] for a bad joint value, [`DescriptionError::InvalidRobotField`] for a bad
 /// robot-level value. The warnings name the joint and link they are about.
 pub fn parse(text: &str, origin: &str) -> Result<(Robot, Vec<Warning>), DescriptionError> {
+    // A byte-order mark (editors on Windows write one) is not part of the TOML text.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let spec: RobotSpec = toml::from_str(text).map_err(|e| syntax_error(text, origin, &e))?;
     build(&spec, origin)
 }
@@ -651,9 +653,9 @@ pub fn reserved_symbol(name: &str) -> Option<String> {
     let printer = match head {
         "S" => Some(format!("the model printer writes sin q{index} as `S{index}`")),
         "C" => Some(format!("the model printer writes cos q{index} as `C{index}`")),
-        "q" | "qd" | "qdd" | "qrd" | "qrdd" => {
-            Some(format!("the model printer names the joint position, velocity and acceleration variables `{head}{index}`"))
-        }
+        "q" | "qd" | "qdd" | "qrd" | "qrdd" => Some(format!(
+            "the model printer names the joint position, velocity and acceleration variables `{head}{index}`"
+        )),
         "sgn" => Some(format!("the model printer writes sign(qd{index}) as `sgn{index}`")),
         "p" | "s" => Some(format!("the model printer names unnamed parameters and symbols `{head}{index}`")),
         _ => None,

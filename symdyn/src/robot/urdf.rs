@@ -720,7 +720,8 @@ impl Import<'_, '_> {
             ));
         }
         let frame = pose(&inertial.origin);
-        let standard = StandardInertia::from_com(mass, [0.0; 3], tensor).transformed(&frame.rotation, frame.translation);
+        let standard =
+            StandardInertia::from_com(mass, [0.0; 3], tensor).transformed(&frame.rotation, frame.translation);
         if standard.0.iter().any(|p| !p.is_finite()) {
             return Err(self.err(format!(
                 "link \"{name}\": <inertial>: the inertial parameters about the link frame overflow: the mass, \

@@ -40,7 +40,9 @@ pub(crate) enum PrefilterError {
         column: usize,
     },
     /// An element is still open at the end of the text (the innermost one is named).
-    #[error("malformed URDF: start tag `<{name}>` at line {line}, column {column} is not closed before the end of the file")]
+    #[error(
+        "malformed URDF: start tag `<{name}>` at line {line}, column {column} is not closed before the end of the file"
+    )]
     Unclosed {
         /// Element name.
         name: String,
@@ -63,7 +65,9 @@ pub(crate) enum PrefilterError {
         column: usize,
     },
     /// A second element follows the closed root.
-    #[error("malformed URDF: a second root element `<{name}>` after the end of `<robot>` at line {line}, column {column}")]
+    #[error(
+        "malformed URDF: a second root element `<{name}>` after the end of `<robot>` at line {line}, column {column}"
+    )]
     SecondRoot {
         /// Name of the second element.
         name: String,
@@ -179,8 +183,7 @@ pub(crate) fn prefilter(text: &str) -> Result<String, PrefilterError> {
     loop {
         let offset = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
         let event = reader.read_event().map_err(|e| {
-            let (line, column) =
-                position_at(text, usize::try_from(reader.error_position()).unwrap_or(usize::MAX));
+            let (line, column) = position_at(text, usize::try_from(reader.error_position()).unwrap_or(usize::MAX));
             PrefilterError::Xml { message: e.to_string(), line, column }
         })?;
         match event {
@@ -362,10 +365,9 @@ impl Check<'_> {
         if let (Place::Joint, Some(kind)) = (place, get("type"))
             && !JOINT_TYPES.contains(&kind)
         {
-            return Err(self.error(
-                "type",
-                format!("`{kind}` is not a URDF joint type (one of {})", JOINT_TYPES.join(", ")),
-            ));
+            return Err(
+                self.error("type", format!("`{kind}` is not a URDF joint type (one of {})", JOINT_TYPES.join(", ")))
+            );
         }
         if place != Place::Leaf {
             return Ok(());
@@ -415,10 +417,9 @@ impl Check<'_> {
                     return Err(self.error(key, format!("{which}`{entry}` is not a finite number")));
                 }
                 Ok(_) => {
-                    return Err(self.error(
-                        key,
-                        format!("{which}`{entry}` overflows (beyond ±1.8e308): not a finite number"),
-                    ));
+                    return Err(
+                        self.error(key, format!("{which}`{entry}` overflows (beyond ±1.8e308): not a finite number"))
+                    );
                 }
                 Err(_) => return Err(self.error(key, format!("{which}`{entry}` is not a number"))),
             }
