@@ -140,7 +140,7 @@ fn toml_cases() -> Vec<Case> {
         Case::new("params: a mass written as a word")
             .file("r.toml", toml("mass = 1.0", "mass = \"one\""))
             .args(&["params", "{dir}/r.toml"])
-            .fails(&["r.toml:26:", "string"]),
+            .fails(&["r.toml:27:", "string"]),
         Case::new("gen: a joint without its link table")
             .file("r.toml", toml("[joint.link]\nmass = 1.0", "mass = 1.0"))
             .args(&["gen", "{dir}/r.toml"])

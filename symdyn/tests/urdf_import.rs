@@ -373,7 +373,7 @@ fn malformed_xml_is_an_error() {
         <parent link="a"/><child link="a"/></joint></robot>"#,
         &UrdfOptions::default(),
     );
-    assert!(message.starts_with("malformed URDF: "), "{message}");
+    assert!(message.contains("`ball` is not a URDF joint type"), "{message}");
 }
 
 #[test]
@@ -503,7 +503,7 @@ fn missing_limits_use_sampling_ranges() {
     // URDF 1.0 requires the velocity attribute of a <limit>.
     let no_velocity = text.replace(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 1"/><limit lower="-1" upper="1"/>"#);
     let message = import_error(&no_velocity, &UrdfOptions::default());
-    assert!(message.starts_with("malformed URDF: ") && message.contains("velocity"), "{message}");
+    assert!(message.contains("<limit>") && message.contains("`velocity` is missing"), "{message}");
     let inverted =
         text.replace(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 1"/><limit lower="1" upper="0" velocity="1"/>"#);
     let message = import_error(&inverted, &UrdfOptions::default());

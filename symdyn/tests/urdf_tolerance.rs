@@ -242,13 +242,13 @@ fn dynamics_requirements_still_apply_in_a_vendor_file() {
     );
     assert_ne!(no_velocity, VENDOR);
     let message = load_error(&no_velocity);
-    assert!(message.starts_with("malformed URDF: ") && message.contains("velocity"), "{message}");
+    assert!(message.contains("<limit>") && message.contains("`velocity` is missing"), "{message}");
     let ball = VENDOR.replace(r#"type="prismatic">"#, r#"type="ball">"#);
     let message = load_error(&ball);
-    assert!(message.starts_with("malformed URDF: ") && message.contains("ball"), "{message}");
+    assert!(message.contains("<joint type>") && message.contains("`ball` is not a URDF joint type"), "{message}");
     let bad_mass = VENDOR.replace(r#"<mass value="2.6"/>"#, r#"<mass value="2,6"/>"#);
     let message = load_error(&bad_mass);
-    assert!(message.starts_with("malformed URDF: ") && message.contains("float"), "{message}");
+    assert!(message.contains("<inertial><mass value>") && message.contains("`2,6` is not a number"), "{message}");
 }
 
 #[test]
@@ -260,13 +260,13 @@ fn malformed_xml_is_an_error_naming_the_problem_and_its_line() {
     assert!(
         message.starts_with("malformed URDF: ")
             && message.contains("expected `</inertial>`, but `</inertia>` was found")
-            && message.ends_with(&format!(" at line {line}")),
+            && message.contains(&format!(" at line {line}, column ")),
         "{message} (want line {line})"
     );
 
     // A file cut short: the innermost open element is named with the line of its start tag.
     let cut = &VENDOR[..VENDOR.find("<mass value=\"3.2\"/>").expect("shoulder mass")];
-    let message = load_error(cut);
+    let message = load_error_line(cut);
     assert_eq!(
         message,
         format!(
@@ -281,7 +281,7 @@ fn malformed_xml_is_an_error_naming_the_problem_and_its_line() {
         r#"<plugin name=gazebo_ros2_control filename="libgazebo_ros2_control.so">"#,
     );
     assert_ne!(unquoted, VENDOR);
-    let message = load_error(&unquoted);
+    let message = load_error_line(&unquoted);
     assert_eq!(
         message,
         format!(
@@ -290,7 +290,7 @@ fn malformed_xml_is_an_error_naming_the_problem_and_its_line() {
         )
     );
     let twice = VENDOR.replace(r#"<link name="forearm">"#, "<link name=\"forearm\"\n        name=\"forearm2\">");
-    let message = load_error(&twice);
+    let message = load_error_line(&twice);
     assert_eq!(
         message,
         format!(
@@ -305,7 +305,7 @@ fn malformed_xml_is_an_error_naming_the_problem_and_its_line() {
     assert!(
         message.starts_with("malformed URDF: attribute `value` of `<mass>`: ")
             && message.contains("mass_forearm")
-            && message.ends_with(&format!(" at line {}", line_of(VENDOR, r#"<mass value="1.4"/>"#))),
+            && message.contains(&format!(" at line {}, column ", line_of(VENDOR, r#"<mass value="1.4"/>"#))),
         "{message}"
     );
 
@@ -315,22 +315,22 @@ fn malformed_xml_is_an_error_naming_the_problem_and_its_line() {
     assert!(
         message.starts_with("malformed URDF: syntax error: ")
             && message.contains("comment")
-            && message.ends_with(&format!(" at line {}", line_of(VENDOR, "</robot>"))),
+            && message.contains(&format!(" at line {}, column ", line_of(VENDOR, "</robot>"))),
         "{message}"
     );
 }
 
 #[test]
 fn a_document_that_is_not_one_robot_is_an_error() {
-    assert_eq!(load_error(""), "malformed URDF: no `<robot>` element");
-    assert_eq!(load_error("<?xml version=\"1.0\"?>\n<!-- nothing -->\n"), "malformed URDF: no `<robot>` element");
+    assert_eq!(load_error_line(""), "malformed URDF: no `<robot>` element");
+    assert_eq!(load_error_line("<?xml version=\"1.0\"?>\n<!-- nothing -->\n"), "malformed URDF: no `<robot>` element");
     assert_eq!(
-        load_error("<?xml version=\"1.0\"?>\n<sdf version=\"1.6\">\n  <model name=\"arm3\"/>\n</sdf>\n"),
+        load_error_line("<?xml version=\"1.0\"?>\n<sdf version=\"1.6\">\n  <model name=\"arm3\"/>\n</sdf>\n"),
         "malformed URDF: the root element is `<sdf>`, not `<robot>`, at line 2"
     );
     let second = format!("{DYNAMICS_ONLY}<robot name=\"again\"/>\n");
     assert_eq!(
-        load_error(&second),
+        load_error_line(&second),
         format!(
             "malformed URDF: a second root element `<robot>` after the end of `<robot>` at line {}",
             DYNAMICS_ONLY.lines().count() + 1
@@ -338,10 +338,27 @@ fn a_document_that_is_not_one_robot_is_an_error() {
     );
     let trailing = format!("{DYNAMICS_ONLY}\n  end of file\n");
     assert_eq!(
-        load_error(&trailing),
+        load_error_line(&trailing),
         format!("malformed URDF: text outside the `<robot>` element at line {}", DYNAMICS_ONLY.lines().count() + 2)
     );
     // A byte-order mark is not text.
     let bom = format!("\u{feff}{DYNAMICS_ONLY}");
     assert_same_model_as_dynamics_only(&bom, "bom.urdf");
+}
+
+/// A message without the `, column N` of its position (the tests here compare lines).
+fn without_column(message: &str) -> String {
+    match message.find(", column ") {
+        Some(at) => {
+            let rest = &message[at + ", column ".len()..];
+            let digits = rest.chars().take_while(char::is_ascii_digit).count();
+            format!("{}{}", &message[..at], &rest[digits..])
+        }
+        None => message.to_string(),
+    }
+}
+
+/// The message of a load that must fail, without the column of its position.
+fn load_error_line(text: &str) -> String {
+    without_column(&load_error(text))
 }
