@@ -41,14 +41,18 @@
 //! and `c₊ = ν Tc₋, c₋ = ν Tc₊` for ν < 0 (a negative ratio reverses the direction). An asymmetric Coulomb friction
 //! `[c₊, c₋]` (`c₊ ≥ 0 ≥ c₋`) becomes `Fc = (c₊ − c₋)/2` and adds `(c₊ + c₋)/2` to the offset.
 //!
-//! Checks. Every number must be finite (TOML's `nan` and `inf` are errors), masses ≥ 0, position limits increasing,
+//! Checks. Every number must be finite (TOML's `nan` and `inf` are errors) and at most
+//! [`MAX_MAGNITUDE`](super::MAX_MAGNITUDE) in magnitude, the arrays `com`, `gravity` (3 entries) and
+//! `position_limits` (2) must have exactly their length, masses ≥ 0, position limits increasing,
 //! velocity limits > 0, joint names unique; an inertia tensor about the centre of mass with a negative eigenvalue is
 //! an error. Inconsistent but common published data (principal moments violating the triangle inequality, a massless
 //! link with inertia) is accepted with a [`Warning`]; see [`super::validate`].
 //!
 //! Lengths `a`, `d` and the gravity entries may be written `{ symbol = "a2", value = 0.4318 }`; the symbol then
 //! stays in the symbolic model (and in base-parameter expressions) and is evaluated with its value. Angles accept the
-//! same form (shown by name, entering the model by value). Symbol names are identifiers (`[A-Za-z_][A-Za-z0-9_]*`).
+//! same form (shown by name, entering the model by value). Symbol names are identifiers (`[A-Za-z_][A-Za-z0-9_]*`)
+//! and not one of the names the printed model uses for something else ([`reserved_symbol`]: `S2`, `C1`, `q1`,
+//! `qd1`, `M2`, `XX3`, `ZZR1`, `pi`, …). A byte-order mark at the start of the text is skipped.
 //!
 //! `drive_terms` lists which drive terms the model carries as standard parameters. Default: armature, viscous and
 //! Coulomb friction, plus the offset when any joint has a nonzero offset (its own, or the mean of an asymmetric
@@ -422,10 +426,13 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
             ));
         }
     };
+    if !lower.is_finite() || !upper.is_finite() {
+        return Err(ctx.invalid("position_limits", format!("limits must be finite numbers, got [{lower}, {upper}]")));
+    }
     if !is_usable_number(lower) || !is_usable_number(upper) {
         return Err(ctx.invalid(
             "position_limits",
-            format!("limits must be finite numbers of magnitude at most {MAX_MAGNITUDE:e}, got [{lower}, {upper}]"),
+            format!("limits must be at most {MAX_MAGNITUDE:e} in magnitude, got [{lower:e}, {upper:e}]"),
         ));
     }
     if lower >= upper {
@@ -444,25 +451,35 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
 fn positive(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
     if is_usable_number(v) && v > 0.0 {
         Ok(v)
+    } else if v.is_finite() && v > 0.0 {
+        Err(too_large(ctx, field, v))
     } else {
-        Err(ctx.invalid(field, format!("must be a finite number > 0 (at most {MAX_MAGNITUDE:e}), got {v}")))
+        Err(ctx.invalid(field, format!("must be a finite number > 0, got {v}")))
     }
 }
 
 fn non_negative(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
     if is_usable_number(v) && v >= 0.0 {
         Ok(v)
+    } else if v.is_finite() && v > 0.0 {
+        Err(too_large(ctx, field, v))
     } else {
-        Err(ctx.invalid(field, format!("must be a finite number ≥ 0 (at most {MAX_MAGNITUDE:e}), got {v}")))
+        Err(ctx.invalid(field, format!("must be a finite number ≥ 0, got {v}")))
     }
 }
 
 fn finite(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
     if is_usable_number(v) {
         Ok(v)
+    } else if v.is_finite() {
+        Err(too_large(ctx, field, v))
     } else {
-        Err(ctx.invalid(field, format!("must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, got {v}")))
+        Err(ctx.invalid(field, format!("must be a finite number, got {v}")))
     }
+}
+
+fn too_large(ctx: &LinkContext<'_>, field: &str, v: f64) -> DescriptionError {
+    ctx.invalid(field, format!("{v:e} is too large: the magnitude must be at most {MAX_MAGNITUDE:e}"))
 }
 
 fn link(l: &LinkSpec, ctx: &LinkContext<'_>) -> Result<(StandardInertia, Vec<Warning>), DescriptionError> {
@@ -503,13 +520,13 @@ fn drive(spec: Option<&DriveSpec>, ctx: &LinkContext<'_>) -> Result<Drive, Descr
     let Some(s) = spec else {
         return Ok(Drive::default());
     };
-    if let Some(g) = s.gear_ratio.filter(|g| !is_usable_number(*g) || *g == 0.0) {
+    if let Some(g) = s.gear_ratio.filter(|g| g.is_finite() && !is_usable_number(*g)) {
+        return Err(too_large(ctx, "drive.gear_ratio", g));
+    }
+    if let Some(g) = s.gear_ratio.filter(|g| !g.is_finite() || *g == 0.0) {
         return Err(ctx.invalid(
             "drive.gear_ratio",
-            format!(
-                "must be a finite nonzero number of magnitude at most {MAX_MAGNITUDE:e} (motor velocity / joint \
-                 velocity), got {g}"
-            ),
+            format!("must be a finite nonzero number (motor velocity / joint velocity), got {g}"),
         ));
     }
     let rotor_inertia = s.rotor_inertia.map(|v| non_negative(ctx, "drive.rotor_inertia", v)).transpose()?;
@@ -614,7 +631,10 @@ impl Quantity {
 fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
     match spec {
         GeomSpec::Number(v) if is_usable_number(*v) => Ok(Geom::num(*v)),
-        GeomSpec::Number(v) => Err(format!("must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, got {v}")),
+        GeomSpec::Number(v) if v.is_finite() => {
+            Err(format!("{v:e} is too large: the magnitude must be at most {MAX_MAGNITUDE:e}"))
+        }
+        GeomSpec::Number(v) => Err(format!("must be a finite number, got {v}")),
         GeomSpec::Expr(text) => parse_expr(text, q)
             .map(Geom::num)
             .ok_or_else(|| format!("cannot read `{text}` as {}: {}", q.noun(), q.forms())),
@@ -625,10 +645,12 @@ fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
                 ))
             } else if let Some(reason) = reserved_symbol(symbol) {
                 Err(format!("symbol name `{symbol}` is reserved: {reason}; choose another name (e.g. `len_{symbol}`)"))
+            } else if !value.is_finite() {
+                Err(format!("the value of symbol `{symbol}` must be a finite number, got {value}"))
             } else if !is_usable_number(*value) {
                 Err(format!(
-                    "the value of symbol `{symbol}` must be a finite number of magnitude at most {MAX_MAGNITUDE:e}, \
-                     got {value}"
+                    "the value of symbol `{symbol}`, {value:e}, is too large: the magnitude must be at most \
+                     {MAX_MAGNITUDE:e}"
                 ))
             } else {
                 Ok(Geom::sym(symbol, *value))

@@ -60,7 +60,18 @@
 //!
 //! # Messages
 //! Errors ([`DescriptionError::Urdf`], message shown after the file name):
-//! - ``malformed URDF: <parser message> at line N`` for text that is not well-formed XML (``expected `</link>`, but
+//! - for every value the model reads, checked before anything else with its line and column (columns count
+//!   characters): ``joint "elbow": <origin xyz>: entry 1 of `NaN 0 0`: `NaN` is not a finite number (line 5,
+//!   column 52)``, ``link "l3": <inertial><mass value>: `1e400` overflows …``, ``… `1e300` is too large (magnitude
+//!   beyond 1e30 …)`` (see [`MAX_MAGNITUDE`](super::MAX_MAGNITUDE)), ``joint "j": <axis xyz>: `0 0 1 0` has 4
+//!   numbers, want 3 numbers``, ``… `2,6` is not a number``, ``joint "j": <joint type>: `ball` is not a URDF joint
+//!   type (…)``, ``link "x": <inertial><mass>: the attribute `value` is missing``, ``joint "j": <limit>: the
+//!   attribute `velocity` is missing`` (before URDF 1.2), ``joint "j": <joint>: has no `<child>`: a joint connects
+//!   two links``; numbers are checked in `<origin xyz rpy quat_xyzw>`, `<axis xyz>`, `<mass value>`, `<inertia>`,
+//!   `<limit lower upper velocity acceleration>`, `<dynamics damping friction>` and `<mimic multiplier offset>`;
+//! - ``joint "j": <origin>: the pose of the joint frame … overflows``, ``link "x": <inertial>: the inertial
+//!   parameters about the link frame overflow …`` for products of large numbers that are not finite;
+//! - ``malformed URDF: <parser message> at line N, column C`` for text that is not well-formed XML (``expected `</link>`, but
 //!   `</robot>` was found``, ``in `<plugin>`: an attribute value must be enclosed in `"` or `'` ``, …), also
 //!   ``start tag `<link>` at line N is not closed before the end of the file``, ``the root element is `<sdf>`, not
 //!   `<robot>`, at line N``, ``a second root element `<x>` after the end of `<robot>` at line N``, ``text outside
