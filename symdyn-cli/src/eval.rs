@@ -16,6 +16,9 @@ pub struct EvalArgs {
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints).
+    #[arg(long, value_name = "N", default_value_t = crate::args::DEFAULT_MAX_JOINTS_EVAL)]
+    pub max_joints: usize,
     /// Joint positions, comma-separated, one per joint (rad or m), e.g. `--q=-0.1,0.2,0`.
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
@@ -52,6 +55,7 @@ pub struct Evaluation {
 pub fn run(args: &EvalArgs, out: &mut impl Write) -> Result<()> {
     let loaded = args.robot.load()?;
     let robot = if args.no_drives { loaded.without_drives() } else { loaded };
+    crate::args::check_chain_length(&robot, args.max_joints, "the evaluation")?;
     let q = joint_vector("--q", &args.q, &robot)?;
     let qd = joint_vector("--qd", &args.qd, &robot)?;
     let qdd = joint_vector("--qdd", &args.qdd, &robot)?;
@@ -74,7 +78,37 @@ pub fn evaluate(model: &NumericModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Res
     let coriolis = c.iter().map(|row| row.iter().zip(qd).map(|(cij, qdj)| cij * qdj).sum()).collect();
     let gravity = model.gravity_torques(q, params)?;
     let tau = model.inverse_dynamics(q, qd, qdd, params)?;
-    Ok(Evaluation { dof: model.dof(), mass_matrix, coriolis, gravity, tau })
+    let evaluation = Evaluation { dof: model.dof(), mass_matrix, coriolis, gravity, tau };
+    evaluation.check_finite()?;
+    Ok(evaluation)
+}
+
+impl Evaluation {
+    /// An error naming the first quantity and entry that is not finite: finite inputs can still overflow (velocities
+    /// of 1e200 square to infinity), and no result is printed with `null` or `inf` in it.
+    fn check_finite(&self) -> Result<()> {
+        let matrix = self.mass_matrix.iter().enumerate().flat_map(|(i, row)| {
+            row.iter()
+                .enumerate()
+                .map(move |(j, &x)| (x, format!("the mass matrix H(q), entry ({}, {})", i + 1, j + 1)))
+        });
+        let vector = |values: &[f64], what: &str| -> Vec<(f64, String)> {
+            values.iter().enumerate().map(|(i, &x)| (x, format!("{what}, joint {}", i + 1))).collect()
+        };
+        let all = matrix
+            .chain(vector(&self.coriolis, "the Coriolis torques C(q, qd) qd"))
+            .chain(vector(&self.gravity, "the gravity torques D(q)"))
+            .chain(vector(&self.tau, "the inverse-dynamics torques tau"));
+        for (x, what) in all {
+            if !x.is_finite() {
+                anyhow::bail!(
+                    "{what} is not finite ({x}, an overflow) at this state: the values of --q, --qd, --qdd or of the \
+                     description are too large"
+                );
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Numbers in the text tables: fixed 6 decimals.

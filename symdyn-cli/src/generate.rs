@@ -2,8 +2,9 @@
 
 use std::io::Write;
 
-use anyhow::{Context, Result};
-use symdyn::codegen::{CodegenOptions, generate, render_file};
+use anyhow::{Result, anyhow};
+use symdyn::codegen::{CodegenError, CodegenOptions, generate, render_file};
+use symdyn::robot::Robot;
 
 use crate::args::RobotArgs;
 use crate::output::{Outputs, write_atomic};
@@ -14,6 +15,9 @@ pub struct GenArgs {
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints).
+    #[arg(long, value_name = "N", default_value_t = crate::args::DEFAULT_MAX_JOINTS)]
+    pub max_joints: usize,
     /// Write the code to this file instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<std::path::PathBuf>,
@@ -35,8 +39,20 @@ pub struct GenArgs {
 pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
     Outputs::new().input(&args.robot.robot).output("--output", args.output.as_deref()).check()?;
     let robot = args.robot.load()?;
+    crate::args::check_chain_length(&robot, args.max_joints, "the generated code")?;
     let options = CodegenOptions { type_name: args.type_name.clone(), no_std: args.no_std };
-    let generated = generate(&robot, &options).context("cannot generate the model")?;
+    let generated = generate(&robot, &options).map_err(|e| match e {
+        CodegenError::RobotNameNotAType { .. } => {
+            let written = if Robot::is_urdf_spec(&args.robot.robot) {
+                format!("<robot name=\"{}\">", robot.name)
+            } else {
+                format!("name = \"{}\"", robot.name)
+            };
+            anyhow!("cannot generate the model: {e} (the name comes from `{written}` in the description); `--type-name NAME` chooses another")
+        }
+        // The message of `e` holds its causes: no chain that would repeat them.
+        other => anyhow!("cannot generate the model: {other}"),
+    })?;
     // Formatting the code is most of the time on big models: only when it is written somewhere.
     if args.output.is_some() || !args.stats {
         let code = render_file(&generated, &gen_command(args));

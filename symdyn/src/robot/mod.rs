@@ -77,6 +77,17 @@ pub enum DhConvention {
     Modified,
 }
 
+/// The largest magnitude a number of a description may have. Far beyond any physical robot (a mass of 10³⁰ kg, a
+/// length of 10³⁰ m), and small enough that the products the model forms (a mass times lengths squared times
+/// velocities squared, summed over a chain) stay finite: a number beyond it is an error naming its place, not a
+/// model that evaluates to infinity.
+pub const MAX_MAGNITUDE: f64 = 1e30;
+
+/// Whether `x` is a usable number of a description: finite and within [`MAX_MAGNITUDE`].
+pub fn is_usable_number(x: f64) -> bool {
+    x.is_finite() && x.abs() <= MAX_MAGNITUDE
+}
+
 /// The geometry of one joint: where its frame sits relative to the previous link frame and how it moves.
 #[derive(Debug, Clone, PartialEq)]
 pub enum JointGeometry {

@@ -41,14 +41,18 @@
 //! and `c₊ = ν Tc₋, c₋ = ν Tc₊` for ν < 0 (a negative ratio reverses the direction). An asymmetric Coulomb friction
 //! `[c₊, c₋]` (`c₊ ≥ 0 ≥ c₋`) becomes `Fc = (c₊ − c₋)/2` and adds `(c₊ + c₋)/2` to the offset.
 //!
-//! Checks. Every number must be finite (TOML's `nan` and `inf` are errors), masses ≥ 0, position limits increasing,
+//! Checks. Every number must be finite (TOML's `nan` and `inf` are errors) and at most
+//! [`MAX_MAGNITUDE`](super::MAX_MAGNITUDE) in magnitude, the arrays `com`, `gravity` (3 entries) and
+//! `position_limits` (2) must have exactly their length, masses ≥ 0, position limits increasing,
 //! velocity limits > 0, joint names unique; an inertia tensor about the centre of mass with a negative eigenvalue is
 //! an error. Inconsistent but common published data (principal moments violating the triangle inequality, a massless
 //! link with inertia) is accepted with a [`Warning`]; see [`super::validate`].
 //!
 //! Lengths `a`, `d` and the gravity entries may be written `{ symbol = "a2", value = 0.4318 }`; the symbol then
 //! stays in the symbolic model (and in base-parameter expressions) and is evaluated with its value. Angles accept the
-//! same form (shown by name, entering the model by value). Symbol names are identifiers (`[A-Za-z_][A-Za-z0-9_]*`).
+//! same form (shown by name, entering the model by value). Symbol names are identifiers (`[A-Za-z_][A-Za-z0-9_]*`)
+//! and not one of the names the printed model uses for something else ([`reserved_symbol`]: `S2`, `C1`, `q1`,
+//! `qd1`, `M2`, `XX3`, `ZZR1`, `pi`, …). A byte-order mark at the start of the text is skipped.
 //!
 //! `drive_terms` lists which drive terms the model carries as standard parameters. Default: armature, viscous and
 //! Coulomb friction, plus the offset when any joint has a nonzero offset (its own, or the mean of an asymmetric
@@ -64,8 +68,8 @@ use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 use super::validate::{self, LinkContext};
 use super::{
-    DescriptionError, DhConvention, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot,
-    StandardInertia, Warning,
+    DescriptionError, DhConvention, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, MAX_MAGNITUDE,
+    Robot, StandardInertia, Warning, is_usable_number,
 };
 
 /// A number, a `k*pi/n` angle expression, or a named symbol with a value.
@@ -128,9 +132,9 @@ pub struct LinkSpec {
     pub name: Option<String>,
     /// Mass (kg).
     pub mass: f64,
-    /// Centre of mass in the link frame (m).
-    #[serde(default)]
-    pub com: [f64; 3],
+    /// Centre of mass in the link frame (m), exactly 3 entries (checked when the description is built, so that the
+    /// message names the joint).
+    pub com: Option<Vec<f64>>,
     /// Inertia tensor.
     pub inertia: InertiaSpec,
 }
@@ -206,8 +210,8 @@ pub struct JointSpec {
     /// DH θ (offset for revolute joints).
     #[serde(default)]
     pub theta: Option<GeomSpec>,
-    /// Position limits.
-    pub position_limits: Option<[f64; 2]>,
+    /// Position limits, exactly 2 entries (checked when the description is built).
+    pub position_limits: Option<Vec<f64>>,
     /// Velocity limit.
     pub velocity_limit: Option<f64>,
     /// Acceleration limit.
@@ -238,8 +242,8 @@ pub struct RobotSpec {
     pub description: Option<String>,
     /// DH convention.
     pub convention: ConventionSpec,
-    /// Gravity vector in the base frame.
-    pub gravity: Option<[GeomSpec; 3]>,
+    /// Gravity vector in the base frame, exactly 3 entries (checked when the description is built).
+    pub gravity: Option<Vec<GeomSpec>>,
     /// The drive terms in the model.
     pub drive_terms: Option<Vec<String>>,
     /// The joints, base outwards (none given is reported as a robot-level error, not a syntax error).
@@ -253,6 +257,8 @@ pub struct RobotSpec {
 /// [`DescriptionError::InvalidField`] for a bad joint value, [`DescriptionError::InvalidRobotField`] for a bad
 /// robot-level value. The warnings name the joint and link they are about.
 pub fn parse(text: &str, origin: &str) -> Result<(Robot, Vec<Warning>), DescriptionError> {
+    // A byte-order mark (editors on Windows write one) is not part of the TOML text.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let spec: RobotSpec = toml::from_str(text).map_err(|e| syntax_error(text, origin, &e))?;
     build(&spec, origin)
 }
@@ -286,7 +292,14 @@ fn build(spec: &RobotSpec, file: &str) -> Result<(Robot, Vec<Warning>), Descript
     };
     let gravity = match &spec.gravity {
         None => [Geom::num(0.0), Geom::num(0.0), Geom::num(-9.81)],
-        Some([x, y, z]) => {
+        Some(entries) => {
+            let [x, y, z] = entries.as_slice() else {
+                return Err(robot_field(
+                    file,
+                    "gravity",
+                    format!("must have exactly 3 entries [x, y, z] (m/s², base frame), got {}", entries.len()),
+                ));
+            };
             let entry = |axis: &str, g: &GeomSpec| {
                 geom(g, Quantity::Acceleration).map_err(|m| robot_field(file, "gravity", format!("{axis} entry: {m}")))
             };
@@ -403,9 +416,24 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
         JointKind::Revolute => ((-std::f64::consts::PI, std::f64::consts::PI), 2.0 * std::f64::consts::PI),
         JointKind::Prismatic => ((-1.0, 1.0), 1.0),
     };
-    let (lower, upper) = js.position_limits.map_or(default_position, |[l, u]| (l, u));
+    let (lower, upper) = match js.position_limits.as_deref() {
+        None => default_position,
+        Some(&[l, u]) => (l, u),
+        Some(other) => {
+            return Err(ctx.invalid(
+                "position_limits",
+                format!("must have exactly 2 entries [lower, upper], got {}", other.len()),
+            ));
+        }
+    };
     if !lower.is_finite() || !upper.is_finite() {
         return Err(ctx.invalid("position_limits", format!("limits must be finite numbers, got [{lower}, {upper}]")));
+    }
+    if !is_usable_number(lower) || !is_usable_number(upper) {
+        return Err(ctx.invalid(
+            "position_limits",
+            format!("limits must be at most {MAX_MAGNITUDE:e} in magnitude, got [{lower:e}, {upper:e}]"),
+        ));
     }
     if lower >= upper {
         return Err(
@@ -421,28 +449,52 @@ fn limits(js: &JointSpec, kind: JointKind, ctx: &LinkContext<'_>) -> Result<Limi
 }
 
 fn positive(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
-    if v.is_finite() && v > 0.0 {
+    if is_usable_number(v) && v > 0.0 {
         Ok(v)
+    } else if v.is_finite() && v > 0.0 {
+        Err(too_large(ctx, field, v))
     } else {
         Err(ctx.invalid(field, format!("must be a finite number > 0, got {v}")))
     }
 }
 
 fn non_negative(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
-    if v.is_finite() && v >= 0.0 {
+    if is_usable_number(v) && v >= 0.0 {
         Ok(v)
+    } else if v.is_finite() && v > 0.0 {
+        Err(too_large(ctx, field, v))
     } else {
         Err(ctx.invalid(field, format!("must be a finite number ≥ 0, got {v}")))
     }
 }
 
 fn finite(ctx: &LinkContext<'_>, field: &str, v: f64) -> Result<f64, DescriptionError> {
-    if v.is_finite() { Ok(v) } else { Err(ctx.invalid(field, format!("must be a finite number, got {v}"))) }
+    if is_usable_number(v) {
+        Ok(v)
+    } else if v.is_finite() {
+        Err(too_large(ctx, field, v))
+    } else {
+        Err(ctx.invalid(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn too_large(ctx: &LinkContext<'_>, field: &str, v: f64) -> DescriptionError {
+    ctx.invalid(field, format!("{v:e} is too large: the magnitude must be at most {MAX_MAGNITUDE:e}"))
 }
 
 fn link(l: &LinkSpec, ctx: &LinkContext<'_>) -> Result<(StandardInertia, Vec<Warning>), DescriptionError> {
     non_negative(ctx, "link.mass", l.mass)?;
-    for (axis, c) in ["x", "y", "z"].iter().zip(l.com) {
+    let com = match l.com.as_deref() {
+        None => [0.0; 3],
+        Some(&[x, y, z]) => [x, y, z],
+        Some(other) => {
+            return Err(ctx.invalid(
+                "link.com",
+                format!("must have exactly 3 entries [x, y, z] (m, link frame), got {}", other.len()),
+            ));
+        }
+    };
+    for (axis, c) in ["x", "y", "z"].iter().zip(com) {
         finite(ctx, &format!("link.com.{axis}"), c)?;
     }
     let i = &l.inertia;
@@ -451,9 +503,9 @@ fn link(l: &LinkSpec, ctx: &LinkContext<'_>) -> Result<(StandardInertia, Vec<War
     }
     let tensor = [[i.xx, i.xy, i.xz], [i.xy, i.yy, i.yz], [i.xz, i.yz, i.zz]];
     let (standard, about_com) = match i.about {
-        InertiaAbout::Com => (StandardInertia::from_com(l.mass, l.com, tensor), tensor),
+        InertiaAbout::Com => (StandardInertia::from_com(l.mass, com, tensor), tensor),
         InertiaAbout::Origin => {
-            let s = StandardInertia::from_origin(l.mass, l.com, tensor);
+            let s = StandardInertia::from_origin(l.mass, com, tensor);
             (s, s.inertia_com())
         }
     };
@@ -468,6 +520,9 @@ fn drive(spec: Option<&DriveSpec>, ctx: &LinkContext<'_>) -> Result<Drive, Descr
     let Some(s) = spec else {
         return Ok(Drive::default());
     };
+    if let Some(g) = s.gear_ratio.filter(|g| g.is_finite() && !is_usable_number(*g)) {
+        return Err(too_large(ctx, "drive.gear_ratio", g));
+    }
     if let Some(g) = s.gear_ratio.filter(|g| !g.is_finite() || *g == 0.0) {
         return Err(ctx.invalid(
             "drive.gear_ratio",
@@ -519,7 +574,7 @@ fn drive(spec: Option<&DriveSpec>, ctx: &LinkContext<'_>) -> Result<Drive, Descr
             reflect.map_or(c, |g| g.abs() * c)
         }
         Some(CoulombSpec::Asymmetric([cp, cn])) => {
-            if !(cp.is_finite() && cn.is_finite() && cp >= 0.0 && cn <= 0.0) {
+            if !(is_usable_number(cp) && is_usable_number(cn) && cp >= 0.0 && cn <= 0.0) {
                 return Err(ctx.invalid(
                     "drive.coulomb",
                     format!(
@@ -575,7 +630,10 @@ impl Quantity {
 /// A geometric entry; the error is a message without the location (the caller names the field).
 fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
     match spec {
-        GeomSpec::Number(v) if v.is_finite() => Ok(Geom::num(*v)),
+        GeomSpec::Number(v) if is_usable_number(*v) => Ok(Geom::num(*v)),
+        GeomSpec::Number(v) if v.is_finite() => {
+            Err(format!("{v:e} is too large: the magnitude must be at most {MAX_MAGNITUDE:e}"))
+        }
         GeomSpec::Number(v) => Err(format!("must be a finite number, got {v}")),
         GeomSpec::Expr(text) => parse_expr(text, q)
             .map(Geom::num)
@@ -585,13 +643,58 @@ fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
                 Err(format!(
                     "symbol name `{symbol}` is not an identifier (letters, digits and _, not starting with a digit)"
                 ))
+            } else if let Some(reason) = reserved_symbol(symbol) {
+                Err(format!("symbol name `{symbol}` is reserved: {reason}; choose another name (e.g. `len_{symbol}`)"))
             } else if !value.is_finite() {
                 Err(format!("the value of symbol `{symbol}` must be a finite number, got {value}"))
+            } else if !is_usable_number(*value) {
+                Err(format!(
+                    "the value of symbol `{symbol}`, {value:e}, is too large: the magnitude must be at most \
+                     {MAX_MAGNITUDE:e}"
+                ))
             } else {
                 Ok(Geom::sym(symbol, *value))
             }
         }
     }
+}
+
+/// Why a symbol name would make the printed model ambiguous, if it would: the names the model printer gives the
+/// variables (`S2` = sin q2, `C1`, `q3`, `qd1`, `qdd1`, `qrd1`, `qrdd1`, `sgn1`, and `p1`, `s1` for unnamed
+/// parameters and symbols), the standard parameters (`XX1` … `M1`, `IA1`, `FV1`, `FC1`, `FO1`), the base parameters
+/// (`ZZR1`, `MXR2`, …) and `pi`.
+pub fn reserved_symbol(name: &str) -> Option<String> {
+    if name.eq_ignore_ascii_case("pi") {
+        return Some("`pi` is the number π in the description's expressions".to_string());
+    }
+    let digits = name.chars().rev().take_while(|c| c.is_ascii_digit()).count();
+    if digits == 0 || digits == name.len() {
+        return None;
+    }
+    let (head, index) = name.split_at(name.len() - digits);
+    let printer = match head {
+        "S" => Some(format!("the model printer writes sin q{index} as `S{index}`")),
+        "C" => Some(format!("the model printer writes cos q{index} as `C{index}`")),
+        "q" | "qd" | "qdd" | "qrd" | "qrdd" => Some(format!(
+            "the model printer names the joint position, velocity and acceleration variables `{head}{index}`"
+        )),
+        "sgn" => Some(format!("the model printer writes sign(qd{index}) as `sgn{index}`")),
+        "p" | "s" => Some(format!("the model printer names unnamed parameters and symbols `{head}{index}`")),
+        _ => None,
+    };
+    if printer.is_some() {
+        return printer;
+    }
+    let parameter = |h: &str| super::INERTIAL_NAMES.contains(&h) || ["IA", "FV", "FC", "FO"].contains(&h);
+    if parameter(head) {
+        return Some(format!("`{name}` is the name of a standard parameter of joint/link {index}"));
+    }
+    if let Some(h) = head.strip_suffix('R')
+        && parameter(h)
+    {
+        return Some(format!("`{name}` is the name of a base parameter of link {index}"));
+    }
+    None
 }
 
 fn is_identifier(s: &str) -> bool {
@@ -636,7 +739,7 @@ fn unsigned_number(s: &str) -> Option<f64> {
     if !(first.is_ascii_digit() || first == '.') || !s.chars().all(|c| c.is_ascii_digit() || ".e+-".contains(c)) {
         return None;
     }
-    s.parse::<f64>().ok().filter(|v| v.is_finite())
+    s.parse::<f64>().ok().filter(|v| is_usable_number(*v))
 }
 
 impl<'de> Deserialize<'de> for GeomSpec {

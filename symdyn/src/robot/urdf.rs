@@ -60,7 +60,18 @@
 //!
 //! # Messages
 //! Errors ([`DescriptionError::Urdf`], message shown after the file name):
-//! - ``malformed URDF: <parser message> at line N`` for text that is not well-formed XML (``expected `</link>`, but
+//! - for every value the model reads, checked before anything else with its line and column (columns count
+//!   characters): ``joint "elbow": <origin xyz>: entry 1 of `NaN 0 0`: `NaN` is not a finite number (line 5,
+//!   column 52)``, ``link "l3": <inertial><mass value>: `1e400` overflows …``, ``… `1e300` is too large (magnitude
+//!   beyond 1e30 …)`` (see [`MAX_MAGNITUDE`](super::MAX_MAGNITUDE)), ``joint "j": <axis xyz>: `0 0 1 0` has 4
+//!   numbers, want 3 numbers``, ``… `2,6` is not a number``, ``joint "j": <joint type>: `ball` is not a URDF joint
+//!   type (…)``, ``link "x": <inertial><mass>: the attribute `value` is missing``, ``joint "j": <limit>: the
+//!   attribute `velocity` is missing`` (before URDF 1.2), ``joint "j": <joint>: has no `<child>`: a joint connects
+//!   two links``; numbers are checked in `<origin xyz rpy quat_xyzw>`, `<axis xyz>`, `<mass value>`, `<inertia>`,
+//!   `<limit lower upper velocity acceleration>`, `<dynamics damping friction>` and `<mimic multiplier offset>`;
+//! - ``joint "j": <origin>: the pose of the joint frame … overflows``, ``link "x": <inertial>: the inertial
+//!   parameters about the link frame overflow …`` for products of large numbers that are not finite;
+//! - ``malformed URDF: <parser message> at line N, column C`` for text that is not well-formed XML (``expected `</link>`, but
 //!   `</robot>` was found``, ``in `<plugin>`: an attribute value must be enclosed in `"` or `'` ``, …), also
 //!   ``start tag `<link>` at line N is not closed before the end of the file``, ``the root element is `<sdf>`, not
 //!   `<robot>`, at line N``, ``a second root element `<x>` after the end of `<robot>` at line N``, ``text outside
@@ -144,9 +155,12 @@ pub fn from_urdf_str(
     origin: &str,
     options: &UrdfOptions,
 ) -> Result<(Robot, Vec<Warning>), DescriptionError> {
-    let malformed = |e: &dyn std::fmt::Display| urdf_error(origin, format!("malformed URDF: {e}"));
-    let dynamics_only = urdf_prefilter::prefilter(text).map_err(|e| malformed(&e))?;
-    let mut urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| malformed(&e))?;
+    let dynamics_only = urdf_prefilter::prefilter(text).map_err(|e| urdf_error(origin, e.to_string()))?;
+    let mut urdf = urdf_rs::read_from_string(&dynamics_only).map_err(|e| {
+        // serde's messages carry a `custom: ` that says nothing to a reader.
+        let message = e.to_string();
+        urdf_error(origin, format!("malformed URDF: {}", message.strip_prefix("custom: ").unwrap_or(&message)))
+    })?;
     let snapped = snap_published_numbers(&mut urdf);
     let tree = Tree::new(&urdf, origin)?;
     let base = tree.base(options.base.as_deref())?;
@@ -574,7 +588,16 @@ impl Import<'_, '_> {
         // Links before the first movable joint belong to the base: not part of the model.
         let Some(t) = target else { return Ok(()) };
         let body = self.link_inertia(link)?.transformed(&at.rotation, at.translation);
-        self.joints[t].inertia = self.joints[t].inertia.plus(&body);
+        let merged = self.joints[t].inertia.plus(&body);
+        if merged.0.iter().any(|p| !p.is_finite()) {
+            return Err(self.err(format!(
+                "link \"{}\": merged into link \"{}\", its inertial parameters overflow: the numbers of its \
+                 <inertial> or of the <origin> of the joints leading to it are too large",
+                self.tree.name(link),
+                self.joints[t].link_name
+            )));
+        }
+        self.joints[t].inertia = merged;
         Ok(())
     }
 
@@ -593,6 +616,13 @@ impl Import<'_, '_> {
             ));
         }
         let inertia = self.link_inertia(child)?;
+        if origin.rotation.iter().flatten().chain(&origin.translation).any(|x| !x.is_finite()) {
+            return Err(self.err(format!(
+                "joint \"{}\": <origin>: the pose of the joint frame (with the fixed joints before it) overflows: \
+                 its numbers are too large",
+                joint.name
+            )));
+        }
         Ok(Joint {
             name: joint.name.clone(),
             link_name: self.tree.name(child).to_string(),
@@ -673,7 +703,12 @@ impl Import<'_, '_> {
         if tensor.iter().flatten().any(|v| !v.is_finite()) {
             return Err(self.err(format!("link `{name}`: the inertia tensor has a non-finite entry")));
         }
-        let moments = principal_moments(&tensor);
+        let moments = principal_moments(&tensor).ok_or_else(|| {
+            self.err(format!(
+                "link \"{name}\": <inertial><inertia>: the principal moments cannot be computed: the entries are too \
+                 large"
+            ))
+        })?;
         let scale: f64 = moments.iter().map(|m| m.abs()).sum();
         // Rounding tolerance of the eigenvalue computation (and of published data given to a few digits).
         let tol = 1e-9 * scale;
@@ -696,7 +731,15 @@ impl Import<'_, '_> {
             ));
         }
         let frame = pose(&inertial.origin);
-        Ok(StandardInertia::from_com(mass, [0.0; 3], tensor).transformed(&frame.rotation, frame.translation))
+        let standard =
+            StandardInertia::from_com(mass, [0.0; 3], tensor).transformed(&frame.rotation, frame.translation);
+        if standard.0.iter().any(|p| !p.is_finite()) {
+            return Err(self.err(format!(
+                "link \"{name}\": <inertial>: the inertial parameters about the link frame overflow: the mass, \
+                 inertia or <origin xyz> are too large"
+            )));
+        }
+        Ok(standard)
     }
 
     fn warn_unused_lock_positions(&mut self) {
@@ -708,11 +751,15 @@ impl Import<'_, '_> {
     }
 }
 
-/// The eigenvalues of a symmetric 3×3 tensor, ascending.
-fn principal_moments(t: &[[f64; 3]; 3]) -> [f64; 3] {
+/// The eigenvalues of a symmetric 3×3 tensor, ascending; `None` when the solver does not converge or overflows
+/// (entries near the largest double): an iteration cap, because an unbounded solve on such input need not end.
+fn principal_moments(t: &[[f64; 3]; 3]) -> Option<[f64; 3]> {
     let m = nalgebra::Matrix3::from_fn(|r, c| t[r][c]);
-    let e = m.symmetric_eigenvalues();
+    let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 1000)?.eigenvalues;
     let mut v = [e[0], e[1], e[2]];
+    if v.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
     v.sort_by(f64::total_cmp);
-    v
+    Some(v)
 }
