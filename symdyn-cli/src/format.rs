@@ -19,6 +19,37 @@ pub fn g5(x: f64) -> String {
     }
 }
 
+/// A progress bar of `total` steps on stderr, `what` saying what is counted; hidden with `quiet` (--json), and by
+/// indicatif when stderr is not a terminal.
+pub fn progress_bar(total: u64, what: &str, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::with_draw_target(Some(total), indicatif::ProgressDrawTarget::stderr_with_hz(4));
+    let style = indicatif::ProgressStyle::with_template(&format!(
+        "{{spinner}} {what} {{human_pos}}/{{human_len}} [{{bar:30}}] {{percent:>3}}% eta {{eta}}"
+    ))
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar
+}
+
+/// A spinner on stderr with a message that changes by stage (the steps of a long identification), ticking on its
+/// own; hidden with `quiet` (--json) and when stderr is not a terminal.
+pub fn spinner(message: &str, quiet: bool) -> indicatif::ProgressBar {
+    if quiet {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+    );
+    bar.set_message(message.to_string());
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}
+
 /// Terms joined with their signs (`a − b + c`, a leading `−` for a negative first term); `0` when there are none.
 pub fn signed_sum(terms: impl Iterator<Item = (bool, String)>) -> String {
     let mut s = String::new();

@@ -14,11 +14,12 @@ use anyhow::{Context, Result, bail};
 use nalgebra::Complex;
 use serde::Serialize;
 use symdyn_ident::data::Table;
+use symdyn_ident::joint::arx::IdentError;
 use symdyn_ident::joint::arx::gls::GlsOptions;
 use symdyn_ident::joint::arx::iv::{Instruments, IvOptions};
 use symdyn_ident::joint::arx::{ArxModel, Series};
 use symdyn_ident::joint::linear::{poles, zeros};
-use symdyn_ident::joint::structure::{Method, SelectOptions, StructureTable, fit_percent, select};
+use symdyn_ident::joint::structure::{Method, SelectOptions, StructureTable, fit_percent, select_with_progress};
 
 use crate::d2c::{Continuous, ContinuousJson, continuous_of, parse_period, parse_rate};
 use crate::format::{g5, signed_sum, z_power};
@@ -135,15 +136,23 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
         files = files.input(validate);
     }
     files.check()?;
+    let methods = methods(args);
+    let options = SelectOptions::default();
+    let candidates = methods
+        .len()
+        .saturating_mul(orders.end() - orders.start() + 1)
+        .saturating_mul(delays.end() - delays.start() + 1);
+    if candidates > options.max_candidates {
+        return Err(anyhow::Error::new(IdentError::TooManyCandidates { candidates, max: options.max_candidates }))
+            .with_context(|| format!("--orders {} --delays {}", args.orders, args.delays));
+    }
     let data = read_data(&args.data, args, args.reference.as_deref())?;
     let validation = match &args.validate {
         Some(path) => Some(read_data(path, args, None)?),
         None => None,
     };
-    let methods = methods(args);
     let names: Vec<String> = methods.iter().map(|m| describe(m, args)).collect();
     let samples = data.series.output.len();
-    let candidates = methods.len() * (orders.end() - orders.start() + 1) * (delays.end() - delays.start() + 1);
     if !args.json {
         crate::note!(
             "identifying {}: {} × orders {}..{} × delays {}..{} = {candidates} candidates on {samples} samples …",
@@ -156,8 +165,13 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
         );
     }
     let started = Instant::now();
-    let table = select(&data.series, &methods, orders.clone(), delays.clone(), &SelectOptions::default())
-        .with_context(|| format!("{}: cannot identify a model", data.path.display()))?;
+    let bar = crate::format::progress_bar(candidates as u64, "structure search: candidate", args.json);
+    let table =
+        select_with_progress(&data.series, &methods, orders.clone(), delays.clone(), &options, &mut |done, _| {
+            bar.set_position(done as u64)
+        });
+    bar.finish_and_clear();
+    let table = table.map_err(|e| select_error(e, args, &data.path))?;
     if !args.json {
         crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
     }
@@ -256,9 +270,40 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
     Ok(())
 }
 
+/// The error of the structure search with the option or the file it is about.
+fn select_error(e: IdentError, args: &IdentArgs, path: &Path) -> anyhow::Error {
+    let context = match &e {
+        IdentError::RangeTooLarge { what: "order", .. } | IdentError::OrderBeyondLimit { .. } => {
+            format!("--orders {}", args.orders)
+        }
+        IdentError::RangeTooLarge { .. } => format!("--delays {}", args.delays),
+        IdentError::TooManyCandidates { .. } => format!("--orders {} --delays {}", args.orders, args.delays),
+        _ => format!(
+            "{}: cannot identify a model of the output `{}` from the input `{}`",
+            path.display(),
+            args.output,
+            args.input
+        ),
+    };
+    anyhow::Error::new(e).context(context)
+}
+
+/// Bytes per sample the structure search holds besides the table: the series, and an estimator's regressions,
+/// filtered copies, residuals and simulation (an upper estimate).
+const SEARCH_BYTES_PER_SAMPLE: u64 = 16 * 8;
+
 /// Reads one data file: the columns, the time check, the series check.
 fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>) -> Result<Data> {
-    let table = Table::read(path)?;
+    let file = path.display().to_string();
+    if let Ok((rows, columns)) = symdyn_ident::data::estimate_shape(path) {
+        let needed = rows.saturating_mul(columns as u64 * 8 + SEARCH_BYTES_PER_SAMPLE);
+        symdyn_ident::data::check_memory(&file, &format!("the structure search on about {rows} rows"), needed)?;
+    }
+    let size = std::fs::metadata(path).map_or(0, |m| m.len());
+    let bar = crate::format::progress_bar(size, &format!("reading {file}: byte"), args.json);
+    let table = Table::read_with_progress(path, &mut |done, _| bar.set_position(done));
+    bar.finish_and_clear();
+    let table = table?;
     let series = Series::from_table(&table, &args.input, &args.output, reference, args.ts)?;
     let time = match &args.time {
         Some(col) => {
@@ -278,10 +323,21 @@ fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>) -> Result<D
         }
         None => (0..series.output.len()).map(|k| k as f64 * args.ts).collect(),
     };
-    series.validate().with_context(|| format!("{}: bad data", path.display()))?;
+    series.validate().with_context(|| {
+        let reference = reference.map(|r| format!(", reference `{r}`")).unwrap_or_default();
+        format!("{}: the columns input `{}`, output `{}`{reference}", path.display(), args.input, args.output)
+    })?;
     let y = &series.output;
     if y.iter().all(|v| *v == y[0]) {
         bail!("{}: the output column `{}` is constant: there is nothing to fit", path.display(), args.output);
+    }
+    let x = &series.input;
+    if x.iter().all(|v| *v == x[0]) {
+        bail!(
+            "{}: the input column `{}` is constant: it excites nothing, so no model can be told from the data",
+            path.display(),
+            args.input
+        );
     }
     Ok(Data { path: path.to_path_buf(), series, time })
 }

@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Result, anyhow, bail};
 use serde::Serialize;
 use symdyn_ident::idim::payload::PAYLOAD_PARAMETERS;
 use symdyn_ident::idim::{
@@ -281,9 +281,43 @@ fn estimation_fraction(args: &IdentifyArgs) -> Result<Option<f64>> {
     Ok(if h == 0.0 { None } else { Some(1.0 - h) })
 }
 
-/// Reads one data file.
-fn read(path: &Path, columns: &Columns) -> Result<Record> {
-    Record::read_csv(path, columns).with_context(|| format!("cannot read the data {}", path.display()))
+/// Bytes per sample and joint the identification holds besides the table at the full rate: the record, its
+/// uniform copy, the filtered motion, velocities, accelerations and torques (an upper estimate).
+const FULL_RATE_BYTES_PER_JOINT: u64 = 12 * 8;
+
+/// The memory the identification of a file of `rows` rows and `columns` columns needs, estimated: the table, the
+/// full-rate signals, and the stacked regressor (`rows / decimation` samples of `N` rows of `P` parameters, held
+/// twice by the least squares).
+fn estimated_bytes(rows: u64, columns: usize, joints: usize, parameters: usize, decimation: usize) -> u64 {
+    let full = rows.saturating_mul(columns as u64 * 8 + joints as u64 * FULL_RATE_BYTES_PER_JOINT + 8);
+    let stacked = (rows / decimation.max(1) as u64).saturating_mul((joints * (parameters + 1) * 8 * 2) as u64);
+    full.saturating_add(stacked)
+}
+
+/// Reads one data file, refusing first one whose identification cannot fit into the machine's memory; a progress
+/// bar on a long file.
+fn read(path: &Path, columns: &Columns, args: &IdentifyArgs, parameters: usize) -> Result<Record> {
+    let file = path.display().to_string();
+    if let Ok((rows, width)) = symdyn_ident::data::estimate_shape(path) {
+        // The default decimation follows the cutoff, unknown before the data are read: 4 is a low guess.
+        let needed = estimated_bytes(rows, width, columns.joints(), parameters, args.decimate.unwrap_or(4));
+        symdyn_ident::data::check_memory(&file, &format!("the identification on about {rows} rows"), needed)?;
+    }
+    let size = std::fs::metadata(path).map_or(0, |m| m.len());
+    let bar = crate::format::progress_bar(size, &format!("reading {file}: byte"), args.json);
+    let table = symdyn_ident::data::Table::read_with_progress(path, &mut |done, _| bar.set_position(done));
+    bar.finish_and_clear();
+    Ok(Record::from_table(&table?, columns)?)
+}
+
+/// An error of the identification with `what` and, unless the message names it already, the file.
+fn in_file(e: symdyn_ident::idim::IdimError, file: &Path, what: String) -> anyhow::Error {
+    let file = file.display().to_string();
+    if e.to_string().contains(&file) {
+        anyhow::Error::new(e).context(what)
+    } else {
+        anyhow::Error::new(e).context(format!("{file}: {what}"))
+    }
 }
 
 /// The identification for one compiled model.
@@ -296,9 +330,10 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let friction = friction(&args.friction)?;
     let preprocess = preprocess(args)?;
     let fraction = estimation_fraction(args)?;
-    let data = read(&args.data, &columns)?;
+    let parameters = B + 3 * N;
+    let data = read(&args.data, &columns, args, parameters)?;
     let validation = match &args.validate {
-        Some(path) => Some(read(path, &columns)?),
+        Some(path) => Some(read(path, &columns, args, parameters)?),
         None => None,
     };
     let estimate_options = EstimateOptions {
@@ -331,8 +366,10 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             friction,
             estimation_fraction: fraction,
         };
-        let id = identify_payload(model, &data, validation.as_ref(), &options)
-            .with_context(|| format!("{}: cannot identify a payload of {}", args.data.display(), model.name()))?;
+        let spinner = crate::format::spinner(&format!("identifying a payload of {}", model.name()), args.json);
+        let id = identify_payload(model, &data, validation.as_ref(), &options);
+        spinner.finish_and_clear();
+        let id = id.map_err(|e| in_file(e, &args.data, format!("cannot identify a payload of {}", model.name())))?;
         if !args.json {
             crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
         }
@@ -411,8 +448,10 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
         estimation_fraction: fraction,
         consistency: Some(ConsistencyOptions::default()),
     };
-    let id = identify(model, &data, validation.as_ref(), &options)
-        .with_context(|| format!("{}: cannot identify {}", args.data.display(), model.name()))?;
+    let spinner = crate::format::spinner(&format!("identifying {}", model.name()), args.json);
+    let id = identify(model, &data, validation.as_ref(), &options);
+    spinner.finish_and_clear();
+    let id = id.map_err(|e| in_file(e, &args.data, format!("cannot identify {}", model.name())))?;
     if !args.json {
         crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
     }

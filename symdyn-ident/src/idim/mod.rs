@@ -140,6 +140,11 @@ pub use validation::{Validation, validate};
 
 use crate::data::DataError;
 
+/// `1 sample (data row) is` / `N samples (data rows) are`.
+fn samples_text(samples: usize) -> String {
+    if samples == 1 { "1 sample (data row) is".into() } else { format!("{samples} samples (data rows) are") }
+}
+
 /// What went wrong in an identification, naming the data source, the row, the column, the joint or the parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IdimError {
@@ -207,8 +212,37 @@ pub enum IdimError {
         /// The previous row's time.
         previous: f64,
     },
+    /// A value is too large in magnitude for the least squares (beyond [`record::MAX_MAGNITUDE`]).
+    #[error(
+        "{input}: row {row}, signal `{signal}`: {value:e} is too large (beyond ±1e100 the sums of squares overflow); \
+         rescale the column (e.g. to SI units)"
+    )]
+    Magnitude {
+        /// The data source.
+        input: String,
+        /// 1-based data row (the header not counted).
+        row: usize,
+        /// The signal (`t`, `qj`, `qdj`, `tauj`).
+        signal: String,
+        /// The value.
+        value: f64,
+    },
+    /// The file has the signals of more joints than the robot.
+    #[error(
+        "{input}: the columns {} belong to joints the robot does not have: it has {joints} joint{} (data of another \
+         robot?)",
+        columns.join(", "), if *joints == 1 { "" } else { "s" }
+    )]
+    ExtraJoints {
+        /// The data source.
+        input: String,
+        /// The extra columns.
+        columns: Vec<String>,
+        /// The robot's joints.
+        joints: usize,
+    },
     /// Not enough samples.
-    #[error("{input}: {samples} samples are too few for {reason}: at least {needed} are needed")]
+    #[error("{input}: {} too few for {reason}: at least {needed} are needed", samples_text(*samples))]
     TooShort {
         /// The data source.
         input: String,

@@ -157,6 +157,18 @@ impl Record {
                 }
             }
         };
+        let used = |name: &String| {
+            columns.q.contains(name)
+                || columns.tau.contains(name)
+                || match &columns.qd {
+                    Velocities::IfPresent(n) | Velocities::Required(n) => n.contains(name),
+                    Velocities::Ignore => false,
+                }
+        };
+        let extra: Vec<String> = extra_joint_columns(&table.names, joints).into_iter().filter(|n| !used(n)).collect();
+        if !extra.is_empty() {
+            return Err(IdimError::ExtraJoints { input: table.file.clone(), columns: extra, joints });
+        }
         let mut tau = take(&columns.tau)?;
         for (column, gain) in tau.iter_mut().zip(&columns.gains) {
             column.iter_mut().for_each(|v| *v *= gain);
@@ -228,6 +240,14 @@ impl Record {
                     value: x[k],
                 });
             }
+            if let Some(k) = x.iter().position(|v| v.abs() > MAX_MAGNITUDE) {
+                return Err(IdimError::Magnitude {
+                    input: self.source.clone(),
+                    row: k + 1,
+                    signal: name.clone(),
+                    value: x[k],
+                });
+            }
         }
         if let Some(k) = self.time.windows(2).position(|w| w[1] <= w[0]) {
             return Err(IdimError::NonMonotonicTime {
@@ -260,8 +280,17 @@ impl Record {
                 message: format!("the estimation part {fraction} must lie strictly between 0 and 1"),
             });
         }
-        let at = ((self.len() as f64) * fraction).round() as usize;
-        let at = at.clamp(1, self.len().saturating_sub(1));
+        let n = self.len();
+        let at = ((n as f64) * fraction).round() as usize;
+        let at = at.clamp(MIN_SAMPLES, n.saturating_sub(MIN_SAMPLES).max(MIN_SAMPLES));
+        if n < 2 * MIN_SAMPLES || n - at < MIN_SAMPLES {
+            return Err(IdimError::TooShort {
+                input: self.source.clone(),
+                samples: n,
+                needed: 2 * MIN_SAMPLES,
+                reason: "an estimation part and a held-out part (give a longer run, a validation run, or no hold-out)",
+            });
+        }
         Ok((self.slice(0..at), self.slice(at..self.len())))
     }
 
@@ -275,11 +304,11 @@ impl Record {
     pub fn uniform(&self) -> Result<Uniform, IdimError> {
         self.check()?;
         let n = self.len();
-        if n < 3 {
+        if n < MIN_SAMPLES {
             return Err(IdimError::TooShort {
                 input: self.source.clone(),
                 samples: n,
-                needed: 3,
+                needed: MIN_SAMPLES,
                 reason: "a time grid",
             });
         }
@@ -331,6 +360,31 @@ impl Record {
             irregular_steps,
         })
     }
+}
+
+/// The fewest samples a record (or each part of a split one) may have: the time grid needs three.
+pub const MIN_SAMPLES: usize = 3;
+
+/// The largest magnitude a measured value may have: beyond it the sums of squares of the least squares overflow
+/// (`1e100² · 10⁷` rows is still finite); no physical signal in SI units comes near it.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// The columns of a header that look like the signals of a joint beyond the robot's `joints`: `qK`, `qdK`, `tauK`
+/// with `K > joints` (the 7-joint Panda's `q7`, `tau7` given to a 6-joint robot).
+pub fn extra_joint_columns(names: &[String], joints: usize) -> Vec<String> {
+    names
+        .iter()
+        .filter(|name| {
+            ["tau", "qd", "q"].iter().any(|prefix| {
+                name.strip_prefix(prefix).is_some_and(|rest| {
+                    !rest.is_empty()
+                        && rest.bytes().all(|b| b.is_ascii_digit())
+                        && rest.parse::<usize>().map_or(true, |k| k > joints)
+                })
+            })
+        })
+        .cloned()
+        .collect()
 }
 
 /// A record on a uniform time grid `start + k·step`.

@@ -101,11 +101,24 @@ pub struct SelectOptions {
     pub fpe_tolerance: f64,
     /// Fits within this many percentage points of the best count as equal when methods are compared.
     pub fit_tolerance: f64,
+    /// The most candidates (methods × orders × delays) one search may try; more is an error
+    /// ([`IdentError::TooManyCandidates`]) rather than hours of work. Default 1000 (the default search has 96).
+    pub max_candidates: usize,
+    /// The highest order one search may try (default 100; a joint's models have orders of a few units, and the work
+    /// of a candidate grows as the square of its order).
+    pub max_order: usize,
 }
 
 impl Default for SelectOptions {
     fn default() -> Self {
-        SelectOptions { lags: 20, band_z: 2.58, fpe_tolerance: 0.01, fit_tolerance: 1.0 }
+        SelectOptions {
+            lags: 20,
+            band_z: 2.58,
+            fpe_tolerance: 0.01,
+            fit_tolerance: 1.0,
+            max_candidates: 1000,
+            max_order: 100,
+        }
     }
 }
 
@@ -173,7 +186,9 @@ pub struct Row {
     pub metrics: Option<Metrics>,
     /// Why the estimation failed, otherwise.
     pub error: Option<String>,
-    /// The full estimate (covariance, residuals), when the estimation succeeded; not serialized.
+    /// The full estimate (covariance, noise filter), when the estimation succeeded; not serialized. Its residuals
+    /// are not kept (on a long record they would hold a copy of the record per candidate): the metrics have their
+    /// tests.
     #[serde(skip)]
     pub estimate: Option<Estimate>,
 }
@@ -299,6 +314,23 @@ pub fn select(
     delays: RangeInclusive<usize>,
     options: &SelectOptions,
 ) -> Result<StructureTable, IdentError> {
+    select_with_progress(series, methods, orders, delays, options, &mut |_, _| {})
+}
+
+/// [`select`], calling `progress(candidates done, candidates)` after each candidate (for a progress bar on a long
+/// record).
+///
+/// Before any estimation the sizes are checked against the data: the number of candidates against
+/// [`SelectOptions::max_candidates`], and the smallest and largest order and delay against the samples (LS needs
+/// `3·order + delay + 1`), so that what cannot be fit is refused with the largest order or delay that can.
+pub fn select_with_progress(
+    series: &Series,
+    methods: &[Method],
+    orders: RangeInclusive<usize>,
+    delays: RangeInclusive<usize>,
+    options: &SelectOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<StructureTable, IdentError> {
     if methods.is_empty() {
         return Err(IdentError::InvalidOption("structure selection needs at least one estimation method".into()));
     }
@@ -342,7 +374,18 @@ pub fn select(
             options.fit_tolerance
         )));
     }
+    let candidates = methods
+        .len()
+        .saturating_mul(orders.end() - orders.start() + 1)
+        .saturating_mul(delays.end() - delays.start() + 1);
+    if candidates > options.max_candidates {
+        return Err(IdentError::TooManyCandidates { candidates, max: options.max_candidates });
+    }
+    if *orders.end() > options.max_order {
+        return Err(IdentError::OrderBeyondLimit { order: *orders.end(), max: options.max_order });
+    }
     series.validate()?;
+    check_sizes(series.output.len(), &orders, &delays)?;
     let y_mean = mean(&series.output);
     let y_spread = series.output.iter().map(|v| (v - y_mean).powi(2)).sum::<f64>().sqrt();
     if y_spread == 0.0 || !y_spread.is_finite() {
@@ -365,8 +408,9 @@ pub fn select(
                     estimate: None,
                 };
                 match method.estimate(series, order, delay) {
-                    Ok(est) => {
+                    Ok(mut est) => {
                         row.metrics = Some(metrics(series, &est, options));
+                        est.residuals = Vec::new();
                         row.model = Some(est.model.clone());
                         row.estimate = Some(est);
                     }
@@ -376,6 +420,7 @@ pub fn select(
                     }
                 }
                 rows.push(row);
+                progress(rows.len(), candidates);
             }
         }
     }
@@ -384,6 +429,40 @@ pub fn select(
     }
     let (recommended, reason) = recommend(&rows, methods, options);
     Ok(StructureTable { samples: series.output.len(), options: options.clone(), rows, recommended, reason })
+}
+
+/// Checks that the smallest order with the smallest delay, the largest order with the smallest delay and the
+/// largest delay with the smallest order each leave LS at least one degree of freedom (`N ≥ 3m + d + 1`).
+fn check_sizes(
+    samples: usize,
+    orders: &RangeInclusive<usize>,
+    delays: &RangeInclusive<usize>,
+) -> Result<(), IdentError> {
+    let needed = |m: usize, d: usize| m.saturating_mul(3).saturating_add(d).saturating_add(1);
+    let (m0, d0) = (*orders.start(), *delays.start());
+    if samples < needed(m0, d0) {
+        return Err(IdentError::TooFewSamples { samples, order: m0, delay: d0, needed: needed(m0, d0) });
+    }
+    let room = samples - 1;
+    if samples < needed(*orders.end(), d0) {
+        return Err(IdentError::RangeTooLarge {
+            what: "order",
+            value: *orders.end(),
+            needed: needed(*orders.end(), d0),
+            samples,
+            limit: Some((room - d0) / 3),
+        });
+    }
+    if samples < needed(m0, *delays.end()) {
+        return Err(IdentError::RangeTooLarge {
+            what: "delay",
+            value: *delays.end(),
+            needed: needed(m0, *delays.end()),
+            samples,
+            limit: Some(room - 3 * m0),
+        });
+    }
+    Ok(())
 }
 
 /// The simulated-output fit `100·(1 − ‖y − ŷ‖/‖y − ȳ‖)` in percent of the measured `y` by the simulated `ŷ` (over

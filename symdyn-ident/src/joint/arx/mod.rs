@@ -105,6 +105,18 @@ impl Series {
         reference: Option<&str>,
         ts: f64,
     ) -> Result<Series, DataError> {
+        let same = |column: &str, first, second| DataError::SameColumn {
+            file: table.file.clone(),
+            column: column.to_string(),
+            first,
+            second,
+        };
+        if input == output {
+            return Err(same(input, "input", "output"));
+        }
+        if reference == Some(output) {
+            return Err(same(output, "output", "reference"));
+        }
         Ok(Series {
             input: table.column(input)?.to_vec(),
             output: table.column(output)?.to_vec(),
@@ -138,6 +150,18 @@ impl Series {
             {
                 return Err(IdentError::NotFinite { signal: name, sample: i, value: s[i] });
             }
+            if let Some(s) = s {
+                let (i, largest) = s
+                    .iter()
+                    .enumerate()
+                    .fold((0, 0.0f64), |acc, (i, v)| if v.abs() > acc.1 { (i, v.abs()) } else { acc });
+                if largest > MAX_MAGNITUDE || (largest > 0.0 && largest < MIN_MAGNITUDE) {
+                    return Err(IdentError::Magnitude { signal: name, row: i + 1, value: s[i] });
+                }
+            }
+        }
+        if !self.output.is_empty() && self.input == self.output {
+            return Err(IdentError::SameSignal { first: "input", second: "output" });
         }
         Ok(())
     }
@@ -220,4 +244,80 @@ pub enum IdentError {
     /// An invalid option.
     #[error("{0}")]
     InvalidOption(String),
+    /// A computed quantity is not a finite floating-point number (an overflow).
+    #[error("{quantity} overflow: {hint}")]
+    Overflow {
+        /// What overflowed.
+        quantity: String,
+        /// Why, and what to do.
+        hint: String,
+    },
+    /// A signal's values are too large or too small in magnitude for the sums of squares of the estimation.
+    #[error(
+        "the {signal} reaches {value:e} in magnitude at data row {row}: {}; rescale the column (e.g. to SI units)",
+        if value.abs() > MAX_MAGNITUDE { "beyond ±1e100 the sums of squares overflow" }
+        else { "its largest value is below 1e-100, where the sums of squares underflow" }
+    )]
+    Magnitude {
+        /// Which signal.
+        signal: &'static str,
+        /// 1-based data row of the value.
+        row: usize,
+        /// The value (the largest in magnitude).
+        value: f64,
+    },
+    /// The same signal is given as two different ones.
+    #[error(
+        "the {first} and the {second} are the same signal: an ARX model needs an input that differs from the output"
+    )]
+    SameSignal {
+        /// The first role.
+        first: &'static str,
+        /// The second.
+        second: &'static str,
+    },
+    /// An order or a delay of the structure search that the data cannot fit.
+    #[error(
+        "{what} {value} needs at least {needed} samples (3·order + delay + 1), the data have {samples}: the largest \
+         {what} they can fit is {}", limit.map_or_else(|| "none".to_string(), |l| l.to_string())
+    )]
+    RangeTooLarge {
+        /// `"order"` or `"delay"`.
+        what: &'static str,
+        /// The value asked for.
+        value: usize,
+        /// Samples needed for it.
+        needed: usize,
+        /// Samples available.
+        samples: usize,
+        /// The largest value that fits (with the smallest of the other), if any.
+        limit: Option<usize>,
+    },
+    /// An order above the highest the structure search tries.
+    #[error(
+        "order {order} is above the highest the search tries ({max}): a joint's models have orders of a few units, \
+         and a candidate's work grows as the square of its order"
+    )]
+    OrderBeyondLimit {
+        /// The order asked for.
+        order: usize,
+        /// The limit ([`crate::joint::structure::SelectOptions::max_order`]).
+        max: usize,
+    },
+    /// The structure search would try more candidates than allowed.
+    #[error(
+        "{candidates} candidates (methods × orders × delays) are more than the {max} allowed: give fewer orders or \
+         delays"
+    )]
+    TooManyCandidates {
+        /// Candidates asked for.
+        candidates: usize,
+        /// The limit ([`crate::joint::structure::SelectOptions::max_candidates`]).
+        max: usize,
+    },
 }
+
+/// The largest magnitude a signal may have: beyond it the sums of squares of the estimation overflow.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+/// The smallest largest-magnitude a non-zero signal may have: below it the sums of squares underflow.
+pub const MIN_MAGNITUDE: f64 = 1e-100;

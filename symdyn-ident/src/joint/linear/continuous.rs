@@ -311,7 +311,19 @@ pub fn d2c(model: &ArxModel) -> Result<ContinuousModel, IdentError> {
     let den_s: Vec<f64> = alpha.iter().enumerate().map(|(k, c)| c / ts.powi(k as i32)).collect();
     let len = num_w.len();
     let num_s: Vec<f64> = num_w.iter().enumerate().map(|(i, c)| c / ts.powi((n - (len - 1 - i)) as i32)).collect();
-    Ok(ContinuousModel { num: num_s, den: den_s, dead_time })
+    let model = ContinuousModel { num: num_s, den: den_s, dead_time };
+    let finite = |v: &[f64]| v.iter().all(|c| c.is_finite());
+    let finite_roots = |r: Vec<Complex<f64>>| r.iter().all(|z| z.re.is_finite() && z.im.is_finite());
+    if !(finite(&model.num) && finite(&model.den) && finite_roots(model.poles()) && finite_roots(model.zeros())) {
+        return Err(IdentError::Overflow {
+            quantity: "the continuous equivalent's coefficients (powers of 1/ts)".into(),
+            hint: format!(
+                "with ts = {ts:e} s and order {n} they exceed the floating-point range; give the period in larger \
+                 units (and the data accordingly) or a lower order"
+            ),
+        });
+    }
+    Ok(model)
 }
 
 /// The zero-order-hold discrete equivalent of a continuous model with sampling period `ts`.
