@@ -146,9 +146,14 @@ pub fn run(args: &IdentArgs, out: &mut impl Write) -> Result<()> {
         return Err(anyhow::Error::new(IdentError::TooManyCandidates { candidates, max: options.max_candidates }))
             .with_context(|| format!("--orders {} --delays {}", args.orders, args.delays));
     }
-    let data = read_data(&args.data, args, args.reference.as_deref())?;
+    // The smallest candidate's rows: LS needs 3·order + delay + 1.
+    let needed = (
+        3 * orders.start() + delays.start() + 1,
+        format!("an ARX model of order {} with delay {}", orders.start(), delays.start()),
+    );
+    let data = read_data(&args.data, args, args.reference.as_deref(), &needed)?;
     let validation = match &args.validate {
-        Some(path) => Some(read_data(path, args, None)?),
+        Some(path) => Some(read_data(path, args, None, &(2, "a validation fit".to_string()))?),
         None => None,
     };
     let names: Vec<String> = methods.iter().map(|m| describe(m, args)).collect();
@@ -293,7 +298,7 @@ fn select_error(e: IdentError, args: &IdentArgs, path: &Path) -> anyhow::Error {
 const SEARCH_BYTES_PER_SAMPLE: u64 = 16 * 8;
 
 /// Reads one data file: the columns, the time check, the series check.
-fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>) -> Result<Data> {
+fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>, needed: &(usize, String)) -> Result<Data> {
     let file = path.display().to_string();
     if let Ok((rows, columns)) = symdyn_ident::data::estimate_shape(path) {
         let needed = rows.saturating_mul(columns as u64 * 8 + SEARCH_BYTES_PER_SAMPLE);
@@ -304,6 +309,7 @@ fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>) -> Result<D
     let table = Table::read_with_progress(path, &mut |done, _| bar.set_position(done));
     bar.finish_and_clear();
     let table = table?;
+    table.require_rows(needed.0, &needed.1)?;
     let series = Series::from_table(&table, &args.input, &args.output, reference, args.ts)?;
     let time = match &args.time {
         Some(col) => {

@@ -158,12 +158,23 @@ fn bad_arguments_are_named() {
         structure::select(&nan, &[Method::Ls], 1..=3, 0..=1, &options),
         Err(IdentError::NotFinite { signal: "output", sample: 7, .. })
     ));
-    // An order the data cannot support is a failed row, not a failed selection.
+    // An order the data cannot support is refused before any estimation, with the largest order that fits.
     let short = simulate(&A2, &B2, 1, &[], 0.1, 20, 7);
-    let table = structure::select(&short, &[Method::Ls], 1..=8, 1..=1, &options).unwrap();
-    let failed = table.rows.iter().filter(|r| r.error.is_some()).count();
-    assert!(failed > 0 && table.recommended.is_some(), "{}", table.to_text());
-    assert!(table.to_text().contains("failed:"));
+    let e = structure::select(&short, &[Method::Ls], 1..=8, 1..=1, &options).expect_err("order 8 on 20 samples");
+    assert!(
+        matches!(e, IdentError::RangeTooLarge { what: "order", value: 8, needed: 26, samples: 20, limit: Some(6) }),
+        "{e:?}"
+    );
+    let e = structure::select(&short, &[Method::Ls], 1..=2, 0..=30, &options).expect_err("delay 30 on 20 samples");
+    assert!(matches!(e, IdentError::RangeTooLarge { what: "delay", limit: Some(16), .. }), "{e:?}");
+    // Too many candidates, or an order beyond the search's limit, are refused before the data are looked at.
+    let e = structure::select(&short, &Method::all(), 1..=100, 0..=100, &options).expect_err("30300 candidates");
+    assert!(matches!(e, IdentError::TooManyCandidates { candidates: 30300, max: 1000 }), "{e:?}");
+    let e = structure::select(&short, &[Method::Ls], 1..=101, 0..=0, &options).expect_err("order 101");
+    assert!(matches!(e, IdentError::OrderBeyondLimit { order: 101, max: 100 }), "{e:?}");
+    // The candidates that fit but fail stay in the table as failed rows.
+    let table = structure::select(&short, &[Method::Ls], 1..=6, 1..=1, &options).unwrap();
+    assert!(table.recommended.is_some(), "{}", table.to_text());
 }
 
 /// The zero-order-hold equivalent of `K/(s(1 + T s))`, worked out by hand:

@@ -311,6 +311,8 @@ pub fn d2c(model: &ArxModel) -> Result<ContinuousModel, IdentError> {
     let den_s: Vec<f64> = alpha.iter().enumerate().map(|(k, c)| c / ts.powi(k as i32)).collect();
     let len = num_w.len();
     let num_s: Vec<f64> = num_w.iter().enumerate().map(|(i, c)| c / ts.powi((n - (len - 1 - i)) as i32)).collect();
+    let model_coefficients: Vec<f64> = num.iter().chain(&den).copied().collect();
+    let model_largest = |c: Vec<f64>| c.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let model = ContinuousModel { num: num_s, den: den_s, dead_time };
     let finite = |v: &[f64]| v.iter().all(|c| c.is_finite());
     let finite_roots = |r: Vec<Complex<f64>>| r.iter().all(|z| z.re.is_finite() && z.im.is_finite());
@@ -318,8 +320,10 @@ pub fn d2c(model: &ArxModel) -> Result<ContinuousModel, IdentError> {
         return Err(IdentError::Overflow {
             quantity: "the continuous equivalent's coefficients (powers of 1/ts)".into(),
             hint: format!(
-                "with ts = {ts:e} s and order {n} they exceed the floating-point range; give the period in larger \
-                 units (and the data accordingly) or a lower order"
+                "with ts = {ts:e} s, order {n} and coefficients up to {:e} they exceed the floating-point range \
+                 (about 1e308); give the period in larger units (and the data accordingly), a lower order or \
+                 smaller coefficients",
+                model_largest(model_coefficients)
             ),
         });
     }
