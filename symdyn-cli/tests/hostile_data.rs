@@ -354,6 +354,16 @@ fn identify<'a>(extra: &[&'a str]) -> Vec<&'a str> {
     args
 }
 
+/// The columns `t,q1,tau1` of `text` as `tau1,t,q1`.
+fn reorder(text: &str) -> String {
+    text.lines()
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            format!("{},{},{}\n", c[2], c[0], c[1])
+        })
+        .collect()
+}
+
 fn identify_cases() -> Vec<Case> {
     let d = emps_csv(2000);
     let mut panda = String::from("t,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7\n");
@@ -441,7 +451,7 @@ fn identify_cases() -> Vec<Case> {
             .args(&identify(&[]))
             .succeeds(&["2000 samples", "M1"]),
         Case::new("identify: columns in another order and a blank last line work")
-            .file("d.csv", d.replacen("t,q1,tau1", "t,q1,tau1", 1).replace("\n", "\n") + "\n")
+            .file("d.csv", reorder(&d) + "\n")
             .args(&identify(&[]))
             .succeeds(&["2000 samples"]),
     ]

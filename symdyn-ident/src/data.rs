@@ -290,7 +290,7 @@ impl Table {
         while reader.read_record(&mut record).map_err(csv_error)? {
             let line = record.position().map_or(0, |p| p.line());
             rows += 1;
-            if rows % 8192 == 0 {
+            if rows.is_multiple_of(8192) {
                 progress(record.position().map_or(0, |p| p.byte()), size);
             }
             for (k, cell) in record.iter().enumerate() {
