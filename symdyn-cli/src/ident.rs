@@ -340,7 +340,7 @@ fn read_data(path: &Path, args: &IdentArgs, reference: Option<&str>, needed: &(u
     let x = &series.input;
     if x.iter().all(|v| *v == x[0]) {
         bail!(
-            "{}: the input column `{}` is constant: it excites nothing, so no model can be told from the data",
+            "{}: the input is constant (column `{}`): it excites nothing, so no model can be told from the data",
             path.display(),
             args.input
         );

@@ -220,7 +220,7 @@ fn ident_files() -> Vec<Case> {
     vec![
         Case::new("ident: a single data row").file("d.csv", "t,u,y\n0,1,2\n").args(&ident(&[])).fails(&[
             "d.csv",
-            "1 data row is too few",
+            "1 data row (sample) is too few",
             "order 1",
             "at least 4",
         ]),
@@ -268,7 +268,7 @@ fn ident_files() -> Vec<Case> {
         Case::new("ident: a constant input")
             .file("d.csv", constant_input)
             .args(&ident(&[]))
-            .fails(&["d.csv", "input column `u` is constant"]),
+            .fails(&["d.csv", "the input is constant (column `u`)"]),
         Case::new("ident: a constant output")
             .file("d.csv", constant_output)
             .args(&ident(&[]))

@@ -131,9 +131,9 @@ pub enum DataError {
     },
 }
 
-/// `1 data row is` / `2 data rows are`.
+/// `1 data row (sample) is` / `2 data rows (samples) are`.
 fn rows_text(rows: usize) -> String {
-    if rows == 1 { "1 data row is".into() } else { format!("{rows} data rows are") }
+    if rows == 1 { "1 data row (sample) is".into() } else { format!("{rows} data rows (samples) are") }
 }
 
 /// A byte count for people: `1.5 GB`, `230 MB`, `12 kB`.

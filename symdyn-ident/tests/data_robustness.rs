@@ -33,7 +33,7 @@ fn a_single_row_is_named_not_a_panic() {
     assert!(e.contains("1 sample (data row) is too few"), "{e}");
     let t = Table::parse("t,u\n0,1\n", "one.csv").expect("one row");
     let e = t.uniform_step("t").expect_err("no step").to_string();
-    assert!(e.contains("1 data row is too few for a time step: at least 2"), "{e}");
+    assert!(e.contains("1 data row (sample) is too few for a time step: at least 2"), "{e}");
     assert!(Table::parse("t,u\n", "h.csv").expect_err("header only").to_string().contains("no data rows"));
 }
 
