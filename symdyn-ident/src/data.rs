@@ -160,7 +160,12 @@ pub fn available_memory() -> Option<u64> {
 /// Refuses work on `file` whose estimated memory `needed` (bytes) is more than the memory available
 /// ([`available_memory`]); passes where that is not known.
 pub fn check_memory(file: &str, what: &str, needed: u64) -> Result<(), DataError> {
-    match available_memory() {
+    check_memory_against(file, what, needed, available_memory())
+}
+
+/// [`check_memory`] against `available` bytes (`None`: unknown, which passes).
+pub fn check_memory_against(file: &str, what: &str, needed: u64, available: Option<u64>) -> Result<(), DataError> {
+    match available {
         Some(available) if needed > available => {
             Err(DataError::TooLarge { file: file.to_string(), what: what.to_string(), needed, available })
         }

@@ -2,7 +2,7 @@
 //! column twice, overflowing continuous equivalents, and what the structure search refuses before it starts.
 
 use generated::Emps;
-use symdyn_ident::data::{DataError, Table};
+use symdyn_ident::data::{DataError, Table, check_memory_against, estimate_shape};
 use symdyn_ident::idim::{Columns, IdentifyOptions, IdimError, Record, identify};
 use symdyn_ident::joint::arx::{ArxModel, IdentError, Series};
 use symdyn_ident::joint::linear::{d2c, d2c_coefficients};
@@ -83,4 +83,25 @@ fn an_overflowing_continuous_equivalent_is_an_error() {
     assert!(matches!(d2c(&model), Err(IdentError::Overflow { .. })));
     let first = d2c_coefficients(&[0.0, 1.0], &[1.0, -0.5], 1e-300).expect("1/ts still fits");
     assert!(first.poles().iter().all(|p| p.re.is_finite()));
+}
+
+#[test]
+fn the_shape_of_a_file_is_estimated_before_it_is_read_and_too_much_memory_is_refused() {
+    let dir = std::env::temp_dir().join(format!("symdyn-ident-shape-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("long.csv");
+    let mut text = String::from("t,u,y\n");
+    for k in 0..20000 {
+        text.push_str(&format!("{:.4},{:.6},{:.6}\n", k as f64 * 1e-3, 0.5, 0.25));
+    }
+    std::fs::write(&path, &text).expect("write");
+    let (rows, columns) = estimate_shape(&path).expect("estimated");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(columns, 3);
+    assert!((19000..=21000).contains(&rows), "{rows} rows estimated for 20000");
+    let e = check_memory_against("long.csv", "the search on 20000 rows", 6_000_000_000, Some(2_000_000_000))
+        .expect_err("6 GB of 2")
+        .to_string();
+    assert!(e.contains("long.csv") && e.contains("6.0 GB") && e.contains("2.0 GB available"), "{e}");
+    assert!(check_memory_against("long.csv", "the search", 6_000_000_000, None).is_ok());
 }
