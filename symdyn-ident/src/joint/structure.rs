@@ -304,9 +304,11 @@ fn corr_text(t: &CorrelationTest) -> String {
 /// Estimates every (method, order, delay) combination and recommends one (see the module documentation for the
 /// criteria and the rule).
 ///
-/// A candidate whose estimation fails (e.g. too few samples for a large order) is kept in the table with its error;
-/// the call fails only on invalid arguments, bad data, or when no candidate at all could be estimated (with the
-/// first candidate's error).
+/// The sizes are checked first (see [`select_with_progress`]): an order or delay the data cannot fit, an order above
+/// [`SelectOptions::max_order`] or more than [`SelectOptions::max_candidates`] candidates is an error before any
+/// estimation. A candidate whose estimation fails (e.g. collinear regressors at a high order, or GLS's filter taking
+/// too many samples) is kept in the table with its error; the call fails only on invalid arguments, bad data, or
+/// when no candidate at all could be estimated (with the first candidate's error).
 pub fn select(
     series: &Series,
     methods: &[Method],
