@@ -104,9 +104,11 @@ pub struct IdentJson {
     pub b: Vec<f64>,
     /// Simulated-output fit on the estimation data (%).
     pub fit_percent: f64,
-    /// Simulated-output fit on the validation data (%), if given.
+    /// Simulated-output fit on the validation data (%), if given (absent otherwise: the output never holds `null`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub validation_fit_percent: Option<f64>,
-    /// The continuous equivalent; null when it does not exist (e.g. a negative real discrete pole).
+    /// The continuous equivalent; absent when it does not exist (e.g. a negative real discrete pole) or overflows.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub continuous: Option<ContinuousJson>,
 }
 
