@@ -42,7 +42,7 @@
 //! `[c₊, c₋]` (`c₊ ≥ 0 ≥ c₋`) becomes `Fc = (c₊ − c₋)/2` and adds `(c₊ + c₋)/2` to the offset.
 //!
 //! Checks. Every number must be finite (TOML's `nan` and `inf` are errors) and at most
-//! [`MAX_MAGNITUDE`](super::MAX_MAGNITUDE) in magnitude, the arrays `com`, `gravity` (3 entries) and
+//! [`MAX_MAGNITUDE`] in magnitude, the arrays `com`, `gravity` (3 entries) and
 //! `position_limits` (2) must have exactly their length, masses ≥ 0, position limits increasing,
 //! velocity limits > 0, joint names unique; an inertia tensor about the centre of mass with a negative eigenvalue is
 //! an error. Inconsistent but common published data (principal moments violating the triangle inequality, a massless
