@@ -222,6 +222,9 @@ pub(crate) struct SubsetFit {
     pub rss: f64,
 }
 
+/// The most sweeps the singular value decomposition of [`Factor::singular`] is given.
+pub const SVD_ITERATIONS: usize = 10_000;
+
 impl Factor {
     /// `R` as a matrix.
     pub fn r_matrix(&self) -> DMatrix<f64> {
@@ -230,8 +233,14 @@ impl Factor {
 
     /// The singular values of the column-scaled weighted system (descending) and its right singular vectors (as
     /// the columns of a `p × p` matrix).
+    ///
+    /// The decomposition is given at most [`SVD_ITERATIONS`] sweeps (nalgebra's default never gives up, and some
+    /// badly scaled records made it spin forever); when it does not converge, every singular value is reported as
+    /// 0, so that the caller refuses the system as not identifiable instead of waiting.
     pub fn singular(&self) -> (Vec<f64>, DMatrix<f64>) {
-        let svd = self.r_matrix().svd(false, true);
+        let Some(svd) = self.r_matrix().try_svd(false, true, 5.0 * f64::EPSILON, SVD_ITERATIONS) else {
+            return (vec![0.0; self.p], DMatrix::identity(self.p, self.p));
+        };
         let v = svd.v_t.map(|vt| vt.transpose()).unwrap_or_else(|| DMatrix::identity(self.p, self.p));
         let mut order: Vec<usize> = (0..self.p).collect();
         order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
