@@ -201,7 +201,13 @@ fn check(index: usize, text: &str) -> Result<(), TestCaseError> {
 }
 
 fn run(cases: u32, mutations: usize) {
-    let mut runner = TestRunner::new(Config { cases, failure_persistence: None, ..Config::default() });
+    // A fixed seed: the cases are the same on every run, so that a failure is reproducible (see the module docs).
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_0d15),
+        ..Config::default()
+    });
     let strategy = (0..robots::ALL.len(), proptest::collection::vec(mutation(), 1..=mutations));
     runner
         .run(&strategy, |(index, list)| {
