@@ -5,39 +5,7 @@
 //! inputs (CRLF, a byte-order mark, comments, meshes and Gazebo tags) must be accepted.
 
 mod hostile;
-use hostile::{Case, run_all};
-
-/// A small valid description (two revolute joints), to be given as a file.
-const TWO_LINK: &str = r#"
-name = "two_link"
-convention = "standard"
-gravity = [0.0, 0.0, -9.81]
-
-[[joint]]
-type = "revolute"
-a = 0.5
-alpha = 0.0
-d = 0.0
-theta = 0.0
-
-[joint.link]
-mass = 2.0
-com = [-0.25, 0.0, 0.0]
-inertia = { about = "com", xx = 0.01, yy = 0.05, zz = 0.05 }
-
-[[joint]]
-type = "revolute"
-a = 0.4
-alpha = 0.0
-d = 0.0
-theta = 0.0
-position_limits = [-2.5, 2.5]
-
-[joint.link]
-mass = 1.0
-com = [-0.2, 0.0, 0.0]
-inertia = { about = "com", xx = 0.005, yy = 0.02, zz = 0.02 }
-"#;
+use hostile::{Case, TWO_LINK, run_all};
 
 /// A small valid URDF: two revolute joints `shoulder` and `elbow` moving links `l1` and `l2` from `base`.
 const ARM: &str = r#"<?xml version="1.0"?>

@@ -20,6 +20,38 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// A small valid description (two revolute joints), the valid input the cases mutate or give as a file.
+pub const TWO_LINK: &str = r#"
+name = "two_link"
+convention = "standard"
+gravity = [0.0, 0.0, -9.81]
+
+[[joint]]
+type = "revolute"
+a = 0.5
+alpha = 0.0
+d = 0.0
+theta = 0.0
+
+[joint.link]
+mass = 2.0
+com = [-0.25, 0.0, 0.0]
+inertia = { about = "com", xx = 0.01, yy = 0.05, zz = 0.05 }
+
+[[joint]]
+type = "revolute"
+a = 0.4
+alpha = 0.0
+d = 0.0
+theta = 0.0
+position_limits = [-2.5, 2.5]
+
+[joint.link]
+mass = 1.0
+com = [-0.2, 0.0, 0.0]
+inertia = { about = "com", xx = 0.005, yy = 0.02, zz = 0.02 }
+"#;
+
 /// What a case must give.
 #[derive(Debug, Clone)]
 pub enum Expect {
