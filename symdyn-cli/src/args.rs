@@ -159,7 +159,7 @@ fn single_line(message: &str) -> String {
 /// Errors name the option and the 1-based entry: "--q: `x` is not a number (entry 2)".
 pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
     if text.trim().is_empty() {
-        bail!("{flag} is empty: give one comma-separated number per joint");
+        bail!("{flag} is empty: give comma-separated numbers");
     }
     text.split(',')
         .enumerate()
@@ -178,6 +178,9 @@ pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
 /// Parses option `flag` and checks that it has one value per joint of `robot`:
 /// "--q has 2 values, puma560 has 6 joints".
 pub fn joint_vector(flag: &str, text: &str, robot: &Robot) -> Result<Vec<f64>> {
+    if text.trim().is_empty() {
+        bail!("{flag} is empty: give one comma-separated number per joint ({} has {})", robot.name, robot.dof());
+    }
     let values = parse_list(flag, text)?;
     if values.len() != robot.dof() {
         let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });

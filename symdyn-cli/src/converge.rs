@@ -168,7 +168,7 @@ fn explain(e: ConvergenceError, run: Option<&str>) -> anyhow::Error {
             "velocity.cutoff" => Some("--velocity-cutoff"),
             _ => None,
         },
-        ConvergenceError::PeriodLongerThanRun { .. } | ConvergenceError::TooLarge { .. } => Some("--ts and --duration"),
+        ConvergenceError::PeriodLongerThanRun { .. } | ConvergenceError::TooLarge(_) => Some("--ts and --duration"),
         ConvergenceError::PeriodTooLong { .. } => Some("--ts"),
         ConvergenceError::BadPayload { what: "inertia", .. } => Some("--payload-inertia"),
         ConvergenceError::BadPayload { .. } => Some("--payload"),
@@ -198,6 +198,10 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
     }
     let first_log = args.log.as_deref().filter(|_| args.multistep).map(step1_log);
     files.output("--log (step 1)", first_log.as_deref()).check()?;
+    if let Some(first) = first_log.as_deref().filter(|p| p.exists()) {
+        // The user named step 2's file; step 1's name is derived from it, so say that it will be replaced.
+        crate::note!("note: --log: step 1's log {} exists and will be replaced", first.display());
+    }
     let robot = RobotArgs { robot: args.robot.clone(), ..RobotArgs::default() }.load()?;
     let strategy_text = match &args.strategy {
         Some(path) => Some((

@@ -19,6 +19,18 @@ pub fn g5(x: f64) -> String {
     }
 }
 
+/// Six decimals for a table column; a value that six decimals would show as zero but is not is written in scientific
+/// notation, and an exact zero (also `-0`) as `0.000000`.
+pub fn fixed6(x: f64) -> String {
+    if x == 0.0 {
+        "0.000000".into()
+    } else if x.abs() < 5e-7 {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.6}")
+    }
+}
+
 /// A progress bar of `total` steps on stderr, `what` saying what is counted; hidden with `quiet` (--json), and by
 /// indicatif when stderr is not a terminal.
 pub fn progress_bar(total: u64, what: &str, quiet: bool) -> indicatif::ProgressBar {
@@ -75,7 +87,15 @@ pub fn z_power(i: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{g5, signed_sum, z_power};
+    use super::{fixed6, g5, signed_sum, z_power};
+
+    #[test]
+    fn six_decimals_without_a_negative_zero_or_a_hidden_small_value() {
+        assert_eq!(fixed6(-0.0), "0.000000");
+        assert_eq!(fixed6(0.0), "0.000000");
+        assert_eq!(fixed6(-0.0071), "-0.007100");
+        assert_eq!(fixed6(-3.2e-9), "-3.200e-9");
+    }
 
     #[test]
     fn five_significant_digits_without_a_negative_zero() {

@@ -78,7 +78,7 @@ pub fn run(args: &ParamsArgs, out: &mut impl Write) -> Result<()> {
     )?;
     let width = entries.iter().map(|e| e.name.len()).max().unwrap_or(4);
     for e in &entries {
-        writeln!(out, "{:<width$} = {:>12}   = {}", e.name, format!("{:.6}", e.value), e.expression)?;
+        writeln!(out, "{:<width$} = {:>12}   = {}", e.name, crate::format::fixed6(e.value), e.expression)?;
     }
     let g = &base.grouping;
     if base.agree() {

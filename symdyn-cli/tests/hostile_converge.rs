@@ -328,6 +328,12 @@ fn output_cases() -> Vec<Case> {
             ])
             .succeeds(&["step 1", "step 2"])
             .within(60),
+        Case::new("converge: --multistep whose derived step-1 log exists")
+            .file("step1_run.csv", "an earlier run\n")
+            .args(&["converge", "puma560", "--multistep", "--duration", "0.1", "--log", "{dir}/run.csv"])
+            .replaces("step1_run.csv")
+            .warns(&["--log", "step1_run.csv", "exists and will be replaced"])
+            .within(60),
         Case::new("converge: an empty strategy tunes everything")
             .file("s.toml", "# nothing\n")
             .args(&scara(&["--strategy", "{dir}/s.toml", "--duration", "0.2"]))

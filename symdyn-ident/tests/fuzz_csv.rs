@@ -7,6 +7,7 @@
 
 use generated::Emps;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use symdyn_ident::data::Table;
 use symdyn_ident::idim::{Columns, IdentifyOptions, Record, identify};
 use symdyn_ident::joint::arx::Series;
@@ -74,7 +75,11 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 /// `text` with `m` applied.
 fn apply(text: &str, m: &Mutation) -> String {
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    let n = lines.len().max(1);
+    if lines.is_empty() {
+        // An earlier mutation cut the file to nothing: one empty line to mutate.
+        lines.push(String::new());
+    }
+    let n = lines.len();
     match m {
         Mutation::DeleteRow(r) => {
             lines.remove(r % n);
@@ -116,8 +121,11 @@ fn apply(text: &str, m: &Mutation) -> String {
     lines.join("\n") + "\n"
 }
 
+/// The debug run tries the same cases every time (a failure there is reproducible); the release run a new random
+/// set each time, so that each run explores cases no earlier run tried.
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: CASES, failure_persistence: None, ..ProptestConfig::default() }
+    let rng_seed = if cfg!(debug_assertions) { RngSeed::Fixed(0x5eed_0c5f) } else { RngSeed::Random };
+    ProptestConfig { cases: CASES, failure_persistence: None, rng_seed, ..ProptestConfig::default() }
 }
 
 /// The text of a file after up to three mutations.
@@ -162,5 +170,12 @@ proptest! {
                 }
             }
         }
+    }
+}
+
+#[test]
+fn mutations_of_an_empty_file_do_not_panic() {
+    for m in [Mutation::DeleteRow(3), Mutation::DuplicateRow(1), Mutation::Cell(2, 5, "x"), Mutation::SwapRows(1, 2)] {
+        apply("", &m);
     }
 }

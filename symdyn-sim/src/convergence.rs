@@ -142,7 +142,8 @@ use symdyn_control::{
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
 use crate::simulation::{
-    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, RunBudget, RunSize, SimError, Simulation, VelocityMeasurement,
+    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, RunBudget, RunSize, RunTooLarge, SimError, Simulation,
+    VelocityMeasurement,
 };
 
 /// Which reference motion the test runs.
@@ -263,24 +264,10 @@ pub enum ConvergenceError {
         max: f64,
     },
     /// The run is larger than [`ConvergenceConfig::budget`]: its log would not fit the memory allowed, or its
-    /// integration steps would not end in a reasonable time.
-    #[error(
-        "a run of {duration:?} s sampled every {sample_period:?} s needs {size}, about {} of computing; the limit is {}",
-        wall_time(*.estimated_seconds),
-        budget.describe_exceeded(size)
-    )]
-    TooLarge {
-        /// The sampling period (s).
-        sample_period: f64,
-        /// The duration (s).
-        duration: f64,
-        /// What the run would need.
-        size: RunSize,
-        /// What it may need.
-        budget: RunBudget,
-        /// The estimated wall time (s), from the measured cost of the model's functions on this machine.
-        estimated_seconds: f64,
-    },
+    /// integration steps would not end in a reasonable time (with the wall time estimated from the measured cost
+    /// of the model's functions).
+    #[error(transparent)]
+    TooLarge(RunTooLarge),
     /// The payload is not a body that the run can carry.
     #[error("the payload's {what} must be {requirement}, got {value:?}")]
     BadPayload {
@@ -320,19 +307,6 @@ macro_rules! wrap {
 }
 wrap!(TrajectoryError => Trajectory, DriveError => Drive, ControlError => Control, StrategyError => Strategy,
     SimError => Sim);
-
-/// A wall time for people: `40 ms`, `12 s`, `3.5 min`, `2.1 h`, `4.0 days`, `3.2e4 years`.
-pub fn wall_time(seconds: f64) -> String {
-    match seconds {
-        s if !s.is_finite() => "an unknown time".to_string(),
-        s if s < 1.0 => format!("{:.0} ms", s * 1e3),
-        s if s < 120.0 => format!("{s:.0} s"),
-        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
-        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
-        s if s < 3.2e7 => format!("{:.1} days", s / 86_400.0),
-        s => format!("{:.1e} years", s / 3.156e7),
-    }
-}
 
 /// The fewest samples per period of the reference motion's fastest harmonic (a Fourier motion).
 pub const SAMPLES_PER_PERIOD: f64 = 10.0;
@@ -480,13 +454,13 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
         self.validate()?;
         let size = self.run_size();
         if !self.budget.admits(&size) {
-            return Err(ConvergenceError::TooLarge {
+            return Err(ConvergenceError::TooLarge(RunTooLarge {
                 sample_period: self.sample_period,
                 duration: self.duration,
                 size,
                 budget: self.budget,
-                estimated_seconds: estimate_wall_seconds(model, &size),
-            });
+                estimated_seconds: Some(estimate_wall_seconds(model, &size)),
+            }));
         }
         Ok(size)
     }

@@ -93,20 +93,8 @@ pub enum SimError {
     Drive(#[from] DriveError),
     /// The run is larger than its [`RunBudget`]: its log would not fit the memory allowed, or it has more
     /// integration steps than allowed (it would not end in a reasonable time).
-    #[error(
-        "a run of {duration:?} s sampled every {sample_period:?} s is too large: {size}; the limit is {}",
-        budget.describe_exceeded(size)
-    )]
-    TooLarge {
-        /// The sampling period (s).
-        sample_period: f64,
-        /// The duration (s).
-        duration: f64,
-        /// What the run would need.
-        size: RunSize,
-        /// What it may need.
-        budget: RunBudget,
-    },
+    #[error(transparent)]
+    TooLarge(#[from] RunTooLarge),
     /// A true base parameter is not finite.
     #[error("true base parameter {index} (`{name}`) is not finite: {value}")]
     BadParameter {
@@ -216,6 +204,41 @@ impl std::fmt::Display for RunSize {
             bytes(self.log_bytes),
             self.integration_steps
         )
+    }
+}
+
+/// A run refused before it starts because it exceeds its [`RunBudget`] (the one error of [`Simulation::run`] and of
+/// the convergence procedures for it).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error(
+    "a run of {duration:?} s sampled every {sample_period:?} s needs {size}{}; the limit is {}",
+    estimated_seconds.map_or_else(String::new, |s| format!(", about {} of computing", wall_time(s))),
+    budget.describe_exceeded(size)
+)]
+pub struct RunTooLarge {
+    /// The sampling period (s).
+    pub sample_period: f64,
+    /// The duration (s).
+    pub duration: f64,
+    /// What the run would need.
+    pub size: RunSize,
+    /// What it may need.
+    pub budget: RunBudget,
+    /// The estimated wall time (s), from the measured cost of the model's functions on this machine, where the
+    /// caller measured it.
+    pub estimated_seconds: Option<f64>,
+}
+
+/// A wall time for people: `40 ms`, `12 s`, `3.5 min`, `2.1 h`, `4.0 days`, `3.2e4 years`.
+pub fn wall_time(seconds: f64) -> String {
+    match seconds {
+        s if !s.is_finite() => "an unknown time".to_string(),
+        s if s < 1.0 => format!("{:.0} ms", s * 1e3),
+        s if s < 120.0 => format!("{s:.0} s"),
+        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
+        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
+        s if s < 3.2e7 => format!("{:.1} days", s / 86_400.0),
+        s => format!("{:.1e} years", s / 3.156e7),
     }
 }
 
@@ -656,7 +679,14 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
         };
         let size = self.run_size(duration, controller.estimates().map_or(0, <[f64]>::len));
         if !self.budget.admits(&size) {
-            return Err(SimError::TooLarge { sample_period: ts, duration, size, budget: self.budget });
+            return Err(RunTooLarge {
+                sample_period: ts,
+                duration,
+                size,
+                budget: self.budget,
+                estimated_seconds: None,
+            }
+            .into());
         }
         // Within the budget the count fits a usize.
         let intervals = usize::try_from(size.samples - 1).unwrap_or(usize::MAX - 1);

@@ -11,11 +11,11 @@ use common::assert_close;
 use generated::{Puma560, Puma5603Dof, Scara};
 use symdyn_control::motion::{Limit, TrajectoryError};
 use symdyn_control::{ControlError, Phase, RobotModel, Trajectory};
-use symdyn_sim::Drive;
 use symdyn_sim::convergence::{
     self, ConvergenceConfig, ConvergenceError, LockMap, MotionKind, Payload, SIGNIFICANT_TORQUE_SHARE,
     accuracy_percent, parameter_rows,
 };
+use symdyn_sim::{Drive, RunTooLarge};
 
 fn scara_config() -> ConvergenceConfig<4, 15> {
     let gear = Scara.velocity_limits().map(Drive::default_gear);
@@ -345,8 +345,8 @@ fn settings_that_cannot_run_are_refused_before_the_run() {
         let mut c = scara_config();
         (c.sample_period, c.duration) = (ts, duration);
         match refused(&c) {
-            ConvergenceError::TooLarge { size, budget, estimated_seconds, .. } => {
-                assert!(!budget.admits(&size) && estimated_seconds > 0.0, "{size}");
+            ConvergenceError::TooLarge(RunTooLarge { size, budget, estimated_seconds, .. }) => {
+                assert!(!budget.admits(&size) && estimated_seconds.is_some_and(|s| s > 0.0), "{size}");
             }
             other => panic!("ts {ts}, duration {duration}: want TooLarge, got {other}"),
         }
@@ -409,7 +409,7 @@ fn bad_payloads_and_bad_second_steps_are_refused_first() {
     let mut progressed = false;
     let err = convergence::run_multistep(Puma5603Dof, &arm, Puma560, &full, &[0.0; 3], &mut |_| progressed = true)
         .expect_err("step 2 too large");
-    assert!(matches!(err, ConvergenceError::TooLarge { .. }) && !progressed, "{err}");
+    assert!(matches!(err, ConvergenceError::TooLarge(_)) && !progressed, "{err}");
 }
 
 /// Every path reports its progress: from 0 to 1, never backwards, for a run, a payload run and both steps of the

@@ -9,8 +9,8 @@ use generated::{Emps, Scara};
 use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Phase, Reference, RobotModel, Trajectory};
 use symdyn_sim::{
-    Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, RunBudget, RunSize, SimError, Simulation,
-    VelocityMeasurement,
+    Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, RunBudget, RunSize, RunTooLarge, SimError,
+    Simulation, VelocityMeasurement,
 };
 
 /// Standing still at `q`.
@@ -343,7 +343,7 @@ fn a_run_beyond_the_budget_is_refused_before_it_starts() {
         let sim = Simulation::new(Scara, beta, Actuation::Ideal, ts).expect("valid plant");
         let started = std::time::Instant::now();
         match sim.run(&mut ZeroTorque, &hold, duration) {
-            Err(SimError::TooLarge { size, budget, .. }) => {
+            Err(SimError::TooLarge(RunTooLarge { size, budget, .. })) => {
                 assert!(!budget.admits(&size), "{size}");
                 assert_eq!(size, sim.run_size(duration, 0));
             }
@@ -361,7 +361,7 @@ fn a_run_beyond_the_budget_is_refused_before_it_starts() {
     // A smaller budget refuses a run the default admits.
     let small = RunBudget { max_log_bytes: 1000, ..RunBudget::default() };
     let sim = Simulation::new(Scara, beta, Actuation::Ideal, 5e-3).unwrap().with_budget(small);
-    assert!(matches!(sim.run(&mut ZeroTorque, &hold, 1.0), Err(SimError::TooLarge { .. })));
+    assert!(matches!(sim.run(&mut ZeroTorque, &hold, 1.0), Err(SimError::TooLarge(_))));
     let sim = Simulation::new(Scara, beta, Actuation::Ideal, 5e-3).unwrap();
     assert_eq!(sim.run(&mut ZeroTorque, &hold, 0.1).expect("within the budget").samples.len(), 21);
 }

@@ -4,10 +4,11 @@
 //! cut short — given to the TOML and URDF readers. Whatever the mutation: no panic, and every description that is
 //! accepted gives a finite inverse-dynamics torque τ and mass matrix H at a few states within its limits.
 //!
-//! A few thousand cases run in the normal test run; `many_mutations_release` runs many more in a release build.
+//! A few thousand cases on a fixed seed run in the normal test run; `many_mutations_release` runs many more, from a
+//! random seed, in a release build.
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use symdyn::dynamics::NumericModel;
 use symdyn::robot::Robot;
 use symdyn::robot::urdf::{UrdfOptions, from_urdf_str};
@@ -158,6 +159,10 @@ fn apply(text: &str, m: &Mutation) -> String {
             }
             let j = k % (pairs.len() - 1);
             let (a, b) = (pairs[j], pairs[j + 1]);
+            if a.1 > b.0 {
+                // `x = "a=b"`: the second `=` is inside the first value; nothing to swap.
+                return text.to_string();
+            }
             format!("{}{}{}{}{}", &text[..a.0], &text[b.0..b.1], &text[a.1..b.0], &text[a.0..a.1], &text[b.1..])
         }
         Mutation::Truncate(k) => text[..char_at(k)].to_string(),
@@ -200,14 +205,11 @@ fn check(index: usize, text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-fn run(cases: u32, mutations: usize) {
-    // A fixed seed: the cases are the same on every run, so that a failure is reproducible (see the module docs).
-    let mut runner = TestRunner::new(Config {
-        cases,
-        failure_persistence: None,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_0d15),
-        ..Config::default()
-    });
+/// The seed of the normal test run: the same cases on every run, so that a failure there is reproducible.
+const FIXED: RngSeed = RngSeed::Fixed(0x5eed_0d15);
+
+fn run(cases: u32, mutations: usize, rng_seed: RngSeed) {
+    let mut runner = TestRunner::new(Config { cases, failure_persistence: None, rng_seed, ..Config::default() });
     let strategy = (0..robots::ALL.len(), proptest::collection::vec(mutation(), 1..=mutations));
     runner
         .run(&strategy, |(index, list)| {
@@ -229,19 +231,21 @@ fn the_built_in_descriptions_load_unmutated() {
 
 #[test]
 fn single_mutations_never_panic_and_accepted_ones_give_finite_models() {
-    run(if cfg!(debug_assertions) { 3000 } else { 20_000 }, 1);
+    run(if cfg!(debug_assertions) { 3000 } else { 20_000 }, 1, FIXED);
 }
 
 #[test]
 fn several_mutations_never_panic_and_accepted_ones_give_finite_models() {
-    run(if cfg!(debug_assertions) { 2000 } else { 20_000 }, 4);
+    run(if cfg!(debug_assertions) { 2000 } else { 20_000 }, 4, FIXED);
 }
 
-/// Many more cases, in a release build only (`cargo test --release -p symdyn --test fuzz_descriptions`).
+/// Many more cases, in a release build only (`cargo test --release -p symdyn --test fuzz_descriptions`), from a new
+/// random seed on every run, so that each run explores cases no earlier run tried; a failure prints the minimal
+/// mutated text, which then belongs in a unit test of the reader.
 #[cfg(not(debug_assertions))]
 #[test]
 fn many_mutations_release() {
-    run(200_000, 6);
+    run(200_000, 6, RngSeed::Random);
 }
 
 #[test]
@@ -253,5 +257,6 @@ fn mutations_do_what_they_say() {
     assert_eq!(apply(text, &Mutation::DropClosingTag(0)), "a = 1\nb = [2.5, -3e-2\n");
     assert_eq!(apply("<a><b/></a>", &Mutation::DropClosingTag(0)), "<a><b/>");
     assert_eq!(apply("<x p=\"1\" q=\"2\"/>", &Mutation::SwapAttributes(0)), "<x p=\"2\" q=\"1\"/>");
+    assert_eq!(apply("k = a==b\n", &Mutation::SwapAttributes(0)), "k = a==b\n", "overlapping values");
     assert_eq!(number_spans("x1 = -2.5e3, y_2"), vec![(5, 11)]);
 }

@@ -80,6 +80,9 @@ pub struct Case {
     pub stdout_full: bool,
     /// Words that must not appear in standard output on success (besides `NaN`, `inf` and `null`, always checked).
     pub forbidden: Vec<String>,
+    /// Files of the scratch directory that the case writes on purpose (outputs the user named), exempt from the
+    /// unchanged-input check.
+    pub replaced: Vec<String>,
 }
 
 /// The default time limit of a case.
@@ -97,6 +100,7 @@ impl Case {
             stderr_full: false,
             stdout_full: false,
             forbidden: Vec::new(),
+            replaced: Vec::new(),
         }
     }
 
@@ -153,6 +157,12 @@ impl Case {
     /// Standard output cannot be written.
     pub fn stdout_to_full(mut self) -> Case {
         self.stdout_full = true;
+        self
+    }
+
+    /// A file of the scratch directory that the case may replace (an existing output).
+    pub fn replaces(mut self, name: &str) -> Case {
+        self.replaced.push(name.to_string());
         self
     }
 
@@ -281,6 +291,12 @@ fn run_one(index: usize, case: &Case) -> Result<(), String> {
         return Err(format!("left a temporary file {}", left.display()));
     }
     for (path, bytes) in &before {
+        if case.replaced.iter().any(|name| path.file_name().is_some_and(|f| f == name.as_str())) {
+            if after.iter().any(|(p, now)| p == path && now == bytes) {
+                return Err(format!("did not replace the output {}", path.display()));
+            }
+            continue;
+        }
         match after.iter().find(|(p, _)| p == path) {
             Some((_, now)) if now == bytes => {}
             Some(_) => return Err(format!("changed the input {}", path.display())),

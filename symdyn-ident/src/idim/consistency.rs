@@ -508,7 +508,10 @@ fn admm(
 ) -> (usize, bool) {
     let n = a.ncols();
     // Work on A/s, c/s with s the largest singular value of A, so that ρ and the tolerances are on a unit scale.
-    let s = a.clone().svd(false, false).singular_values.max();
+    let s = a
+        .clone()
+        .try_svd(false, false, 5.0 * f64::EPSILON, super::lsq::SVD_ITERATIONS)
+        .map_or(f64::NAN, |svd| svd.singular_values.max());
     if s.is_nan() || s <= 0.0 {
         return (0, true);
     }

@@ -255,7 +255,9 @@ pub fn identify_payload<M: RobotModel<N, B>, const N: usize, const B: usize>(
             return 0;
         }
         let sub = nalgebra::DMatrix::from_fn(p, cols.len(), |r, c| f.r[r * p + cols[c]]);
-        let sv = sub.svd(false, false).singular_values;
+        // Capped like the estimate's own decomposition: one that does not converge counts as rank 0 (refused).
+        let Some(svd) = sub.try_svd(false, false, 5.0 * f64::EPSILON, super::lsq::SVD_ITERATIONS) else { return 0 };
+        let sv = svd.singular_values;
         let max = sv.iter().copied().fold(0.0, f64::max);
         sv.iter().filter(|s| **s > tol * singular[0].max(max) && **s > 0.0).count()
     };
@@ -281,8 +283,8 @@ pub fn identify_payload<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let mut absorbs: Vec<Vec<(&'static str, f64)>> = vec![Vec::new(); selected.len()];
     for kk in (0..10).filter(|kk| !selected.contains(kk)) {
         let col = nalgebra::DVector::from_fn(p, |r, _| f.r[r * p + kk]);
-        let svd = rs.clone().svd(true, true);
-        if let Ok(c) = svd.solve(&col, 1e-14) {
+        let svd = rs.clone().try_svd(true, true, 5.0 * f64::EPSILON, super::lsq::SVD_ITERATIONS);
+        if let Some(Ok(c)) = svd.map(|svd| svd.solve(&col, 1e-14)) {
             for (s, &i) in selected.iter().enumerate() {
                 let coefficient = c[s] * f.scale[kk] / f.scale[i];
                 if coefficient.abs() > 1e-9 {

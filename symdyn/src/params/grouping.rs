@@ -488,11 +488,11 @@ fn symbolic_coefficients(
     };
     let (fit_set, check_set) = samples.split_at(samples.len().saturating_sub(checks).max(1));
     let a = DMatrix::from_fn(fit_set.len(), fits, |r, k| basis(&fit_set[r].0)[k]);
-    let svd = a.svd(true, true);
+    let svd = a.try_svd(true, true, f64::EPSILON, super::SVD_SWEEPS);
     let mut out = Vec::with_capacity(involved.len());
     for (pos, _) in involved.iter().enumerate() {
         let rhs = DVector::from_iterator(fit_set.len(), fit_set.iter().map(|s| s.1[pos]));
-        let Some(coef) = svd.solve(&rhs, 1e-12).ok() else {
+        let Some(coef) = svd.as_ref().and_then(|svd| svd.solve(&rhs, 1e-12).ok()) else {
             out.push(None);
             continue;
         };

@@ -24,12 +24,16 @@ pub mod grouping;
 
 pub use base_regressor::BaseColumns;
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use crate::dynamics::StandardModel;
 use crate::robot::Robot;
 use base_params::{BaseError, BaseOptions, NumericBase, numeric_base_parameters};
 use grouping::{BaseParameter, Grouping, GroupingError, GroupingOptions, group_parameters};
+
+/// The most sweeps a singular value decomposition of the comparison and the grouping's fits is given (nalgebra's
+/// plain `svd` iterates until it converges, which a badly scaled matrix may never do).
+const SVD_SWEEPS: usize = 10_000;
 
 /// How the closed-form grouping and the numeric reduction compare.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,10 +102,12 @@ fn compare(symbolic: &DMatrix<f64>, numeric: &DMatrix<f64>, tolerance: f64) -> A
     }
     // Orthonormal basis of the numeric row space, then the residual of each normalized closed-form row.
     let nt = numeric.transpose();
-    let svd = nt.clone().svd(true, false);
-    let smax = svd.singular_values.iter().fold(0.0f64, |m, s| m.max(*s));
-    let rank = svd.singular_values.iter().filter(|s| **s > 1e-9 * smax).count();
-    let span_residual = match svd.u {
+    // nalgebra's plain `svd` never gives up; a decomposition that has not converged in SVD_SWEEPS is no agreement.
+    let svd = nt.clone().try_svd(true, false, f64::EPSILON, SVD_SWEEPS);
+    let singular = svd.as_ref().map(|svd| svd.singular_values.clone()).unwrap_or_else(|| DVector::zeros(0));
+    let smax = singular.iter().fold(0.0f64, |m, s| m.max(*s));
+    let rank = singular.iter().filter(|s| **s > 1e-9 * smax).count();
+    let span_residual = match svd.and_then(|svd| svd.u) {
         Some(u) => {
             let basis = u.columns(0, rank).into_owned();
             (0..bs)
@@ -117,7 +123,10 @@ fn compare(symbolic: &DMatrix<f64>, numeric: &DMatrix<f64>, tolerance: f64) -> A
     };
     let limit = tolerance.max(1e-8);
     // The closed-form rows must also be independent among themselves, or they span less.
-    let sv = symbolic.transpose().svd(false, false).singular_values;
+    let sv = symbolic
+        .transpose()
+        .try_svd(false, false, f64::EPSILON, SVD_SWEEPS)
+        .map_or_else(|| DVector::zeros(0), |svd| svd.singular_values);
     let smax_sym = sv.iter().fold(0.0f64, |m, s| m.max(*s));
     let rank_sym = sv.iter().filter(|s| **s > 1e-9 * smax_sym).count();
     if rank_sym < bs {

@@ -635,9 +635,14 @@ fn geom(spec: &GeomSpec, q: Quantity) -> Result<Geom, String> {
             Err(format!("{v:e} is too large: the magnitude must be at most {MAX_MAGNITUDE:e}"))
         }
         GeomSpec::Number(v) => Err(format!("must be a finite number, got {v}")),
-        GeomSpec::Expr(text) => parse_expr(text, q)
-            .map(Geom::num)
-            .ok_or_else(|| format!("cannot read `{text}` as {}: {}", q.noun(), q.forms())),
+        GeomSpec::Expr(text) => match parse_expr(text, q) {
+            Some(v) if is_usable_number(v) => Ok(Geom::num(v)),
+            // Each number of the expression is usable, their quotient is not (`pi/1e-320`).
+            Some(v) => Err(format!(
+                "`{text}` is {v:e}: the value must be a finite number at most {MAX_MAGNITUDE:e} in magnitude"
+            )),
+            None => Err(format!("cannot read `{text}` as {}: {}", q.noun(), q.forms())),
+        },
         GeomSpec::Symbol { symbol, value } => {
             if !is_identifier(symbol) {
                 Err(format!(
@@ -845,6 +850,24 @@ mod tests {
         }
         assert_eq!(parse_expr("90deg", Quantity::Length), None, "degrees are angles only");
         assert_eq!(parse_expr("pi/2", Quantity::Length), Some(FRAC_PI_2));
+    }
+
+    #[test]
+    fn an_expression_whose_value_overflows_is_refused() {
+        // Found by the description fuzzing: `alpha = "pi/1e-320"` (a subnormal divisor) loaded as α = ∞ and gave NaN
+        // torques. Each number is usable; the quotient is not.
+        for text in ["pi/1e-320", "-pi/1e-310", "1e30pi", "3*pi/1e-300"] {
+            let e = geom(&GeomSpec::Expr(text.into()), Quantity::Angle).expect_err(text);
+            assert!(e.contains(text) && e.contains("at most 1e30"), "`{text}`: {e}");
+        }
+        assert!(geom(&GeomSpec::Expr("pi/1e-20".into()), Quantity::Angle).is_ok(), "large but usable");
+        let text = robots::ALL.iter().find(|r| r.name == "panda").expect("panda").text;
+        let mutated = text.replacen("\"-pi/2\"", "\"-pi/1e-320\"", 1);
+        assert_ne!(mutated, text);
+        match parse(&mutated, "panda.toml") {
+            Err(e) => assert!(e.to_string().contains("alpha"), "{e}"),
+            Ok(_) => panic!("`alpha = \"-pi/1e-320\"` was accepted"),
+        }
     }
 
     #[test]
