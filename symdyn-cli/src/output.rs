@@ -4,7 +4,8 @@
 //!   error that cannot be written (`2>/dev/full`, a closed terminal) loses the message, never the run.
 //! - Files are written atomically ([`write_atomic`], [`write_atomic_with`]): into a temporary file in the same
 //!   directory, flushed to disk, then renamed over the target. A failed write (a full disk, a killed process) leaves
-//!   the old file, or none, never a truncated one.
+//!   the old file, or none, never a truncated one. An output that is a symbolic link replaces the file it points to
+//!   (the link stays); one that is a device or a pipe (`-o /dev/stdout`) is written in place.
 //! - Output paths are checked before any work ([`Outputs::check`]): an output that is one of the command's inputs is
 //!   refused (it would destroy the input), and so is one in a missing directory or one that is a directory.
 
@@ -39,6 +40,25 @@ fn temporary_beside(target: &Path) -> PathBuf {
     target.with_file_name(temporary)
 }
 
+/// What an output path names.
+enum Destination {
+    /// Something that is not a regular file: written in place.
+    Special,
+    /// A regular file, existing or new, at this path (a symbolic link resolved, so that the link stays a link and
+    /// the file it points to is replaced).
+    File(PathBuf),
+}
+
+impl Destination {
+    fn of(target: &Path) -> Destination {
+        match fs::metadata(target) {
+            Ok(meta) if !meta.is_file() && !meta.is_dir() => Destination::Special,
+            Ok(_) => Destination::File(fs::canonicalize(target).unwrap_or_else(|_| target.to_path_buf())),
+            Err(_) => Destination::File(target.to_path_buf()),
+        }
+    }
+}
+
 /// Removes the temporary file when dropped, unless it was renamed into place.
 struct Temporary {
     path: PathBuf,
@@ -60,6 +80,12 @@ impl Drop for Temporary {
 /// # Errors
 /// The error of `write`, or of the rename, naming `target`.
 pub fn write_atomic_with(target: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let target = &match Destination::of(target) {
+        // A device, a pipe or a socket (`-o /dev/stdout`): written in place; renaming a file over it would
+        // replace the device node itself.
+        Destination::Special => return write(target).with_context(|| format!("cannot write {}", target.display())),
+        Destination::File(real) => real,
+    };
     let mut temporary = Temporary { path: temporary_beside(target), kept: false };
     write(&temporary.path).with_context(|| format!("cannot write {}", target.display()))?;
     // The data is on disk before the name points at it.
@@ -76,11 +102,20 @@ pub fn write_atomic_with(target: &Path, write: impl FnOnce(&Path) -> Result<()>)
 /// # Errors
 /// The error of `write`, of a write to the disk (a full disk) or of the rename, naming `target`.
 pub fn write_atomic(target: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let special = matches!(Destination::of(target), Destination::Special);
     write_atomic_with(target, |path| {
-        let file = OpenOptions::new().write(true).create_new(true).open(path)?;
+        let file = if special {
+            OpenOptions::new().write(true).open(path)?
+        } else {
+            OpenOptions::new().write(true).create_new(true).open(path)?
+        };
         let mut writer = BufWriter::new(file);
         write(&mut writer)?;
-        writer.into_inner().map_err(io::IntoInnerError::into_error)?.sync_all()?;
+        let file = writer.into_inner().map_err(io::IntoInnerError::into_error)?;
+        if !special {
+            // A device or a pipe has nothing to sync (and some refuse it).
+            file.sync_all()?;
+        }
         Ok(())
     })
 }
@@ -214,6 +249,39 @@ mod tests {
             .to_string();
         assert!(err.contains("also the file of --log"), "{err}");
         Outputs::new().input(&input).output("--plot", Some(&dir.join("fit.png"))).check().expect("a new file is fine");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_symbolic_link_stays_a_link_and_its_file_is_replaced() {
+        let dir = scratch("link");
+        let real = dir.join("real.rs");
+        fs::write(&real, "old").expect("write");
+        let link = dir.join("link.rs");
+        std::os::unix::fs::symlink(&real, &link).expect("symlink");
+        write_atomic(&link, |w: &mut dyn Write| Ok(w.write_all(b"new")?)).expect("write");
+        assert!(fs::symlink_metadata(&link).expect("link").file_type().is_symlink(), "the link was replaced");
+        assert_eq!(fs::read_to_string(&real).expect("read"), "new");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_pipe_is_written_in_place_not_replaced() {
+        // A named pipe stands for the devices (`/dev/stdout`, `/dev/full`): renaming a temporary file over it
+        // would replace the node itself.
+        let dir = scratch("fifo");
+        let fifo = dir.join("out.pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            return; // no mkfifo on this machine
+        }
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read_to_string(&fifo).expect("read the pipe"))
+        };
+        write_atomic(&fifo, |w: &mut dyn Write| Ok(w.write_all(b"through the pipe")?)).expect("write");
+        assert_eq!(reader.join().expect("reader"), "through the pipe");
+        assert!(!fs::metadata(&fifo).expect("pipe").is_file(), "the pipe was replaced by a file");
         let _ = fs::remove_dir_all(&dir);
     }
 }

@@ -101,6 +101,15 @@ fn zeros(n: usize) -> String {
 
 fn toml_cases() -> Vec<Case> {
     vec![
+        Case::new("inspect: a built-in robot in capitals")
+            .args(&["inspect", "SCARA"])
+            .fails(&["did you mean `scara`?"]),
+        Case::new("inspect: a built-in robot by its file name")
+            .args(&["inspect", "puma560.toml"])
+            .fails(&["no such file", "did you mean `puma560`?"]),
+        Case::new("inspect: a built-in robot misspelt")
+            .args(&["inspect", "pumma560"])
+            .fails(&["did you mean `puma560`?"]),
         Case::new("inspect: a misspelt key")
             .file("r.toml", toml("mass = 2.0", "mas = 2.0"))
             .args(&["inspect", "{dir}/r.toml"])
@@ -255,6 +264,29 @@ fn toml_cases() -> Vec<Case> {
 
 fn urdf_cases() -> Vec<Case> {
     vec![
+        Case::new("inspect: a URDF saved as .xml is read as a URDF")
+            .file("arm.xml", ARM)
+            .args(&["inspect", "{dir}/arm.xml"])
+            .succeeds(&["robot: arm2", "degrees of freedom: 2"]),
+        Case::new("inspect: a URDF without an extension is read as a URDF")
+            .file("arm", ARM)
+            .args(&["inspect", "{dir}/arm"])
+            .succeeds(&["robot: arm2"]),
+        Case::new("inspect: an unexpanded xacro file")
+            .file(
+                "arm.urdf.xacro",
+                urdf(
+                    "<robot name=\"arm2\">",
+                    "<robot name=\"arm2\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">\n  \
+                     <xacro:property name=\"len\" value=\"0.5\"/>",
+                ),
+            )
+            .args(&["inspect", "{dir}/arm.urdf.xacro"])
+            .fails(&["xacro file", "<xacro:property>", "line 3", "expand it first"]),
+        Case::new("inspect: a xacro expression in a URDF")
+            .file("arm.urdf", urdf("<origin xyz=\"0.5 0 0\"", "<origin xyz=\"${len} 0 0\""))
+            .args(&["inspect", "{dir}/arm.urdf"])
+            .fails(&["joint \"elbow\"", "${len}", "xacro expression", "line "]),
         Case::new("eval: NaN in a joint origin")
             .file("a.urdf", urdf("<origin xyz=\"0.5 0 0\"", "<origin xyz=\"NaN 0 0\""))
             .args(&eval_args("{dir}/a.urdf", &EVAL2))

@@ -44,6 +44,13 @@ fn outputs_onto_inputs() -> Vec<Case> {
         Case::new("gen: the output in a missing directory")
             .args(&["gen", "scara", "-o", "{dir}/no/such/dir/scara.rs"])
             .fails(&["--output", "does not exist"]),
+        // A device as the output: written in place (a rename over it would replace the device node), and a
+        // write that fails is an error.
+        Case::new("gen: the output is /dev/full").args(&["gen", "scara", "-o", "/dev/full"]).fails(&["/dev/full"]),
+        Case::new("gen: the output is /dev/null")
+            .args(&["gen", "scara", "-o", "/dev/null"])
+            .succeeds(&[])
+            .forbid("error"),
         Case::new("gen: the output is a directory").args(&["gen", "scara", "-o", "{dir}"]).fails(&["is a directory"]),
         Case::new("gen: --stats with -o writes the file and prints the counts")
             .args(&["gen", "scara", "--stats", "-o", "{dir}/scara.rs"])

@@ -314,6 +314,11 @@ fn repeats_itself(line: &str) -> bool {
 
 /// Runs every case (on a few threads) and panics with the list of the cases that failed.
 pub fn run_all(cases: Vec<Case>) {
+    use std::os::unix::fs::FileTypeExt;
+    // A case that writes to a device must not replace the device node (a rename over it would, run as root).
+    let devices =
+        || ["/dev/null", "/dev/full"].map(|d| std::fs::metadata(d).is_ok_and(|m| m.file_type().is_char_device()));
+    let before = devices();
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(2, 4);
     let cases: Vec<(usize, Case)> = cases.into_iter().enumerate().collect();
     let total = cases.len();
@@ -338,5 +343,6 @@ pub fn run_all(cases: Vec<Case>) {
     });
     let mut failures = failures.into_inner().expect("failures");
     failures.sort();
+    assert_eq!(devices(), before, "a case replaced /dev/null or /dev/full by a file");
     assert!(failures.is_empty(), "{} of {total} hostile cases failed:\n\n{}", failures.len(), failures.join("\n\n"));
 }

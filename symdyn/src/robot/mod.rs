@@ -261,6 +261,7 @@ impl Robot {
                 return Err(DescriptionError::NotFound {
                     spec: spec.to_string(),
                     builtin: robots::names().iter().map(|s| s.to_string()).collect(),
+                    suggestion: suggest(spec),
                 });
             }
             let text = std::fs::read_to_string(path)
@@ -270,14 +271,75 @@ impl Robot {
         if is_urdf { urdf::from_urdf_str(&text, &origin, options) } else { toml_format::parse(&text, &origin) }
     }
 
-    /// True when `spec`, as given to [`Robot::load_with`], names a URDF description: a built-in one, or a path whose
-    /// extension is `.urdf` (any case). The file itself is not read.
+    /// True when `spec`, as given to [`Robot::load_with`], names a URDF description: a built-in one, a path whose
+    /// extension is `.urdf` (any case), or a path with another extension than `.toml` (`.xml`, `.xacro`, none)
+    /// whose text starts with `<` (after white space and a byte-order mark; only the first kilobyte is read).
     pub fn is_urdf_spec(spec: &str) -> bool {
         match robots::get(spec) {
             Some(builtin) => builtin.file_name.ends_with(".urdf"),
-            None => Path::new(spec).extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")),
+            None => {
+                let extension = Path::new(spec).extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+                match extension.as_deref() {
+                    Some("urdf") => true,
+                    Some("toml") => false,
+                    _ => starts_like_xml(Path::new(spec)),
+                }
+            }
         }
     }
+}
+
+/// The built-in robot or the existing description file that `spec`, which is neither, probably means: the same name
+/// in another case, a built-in's file name (`scara.toml`), the path of a `.toml` or `.urdf` file without its
+/// extension, or a built-in name at most two edits away (`pumma560`).
+fn suggest(spec: &str) -> Option<String> {
+    let lower = spec.to_ascii_lowercase();
+    let names = robots::names();
+    if let Some(name) = names.iter().find(|n| n.eq_ignore_ascii_case(spec)) {
+        return Some(name.to_string());
+    }
+    if let Some(builtin) = robots::ALL.iter().find(|r| r.file_name.eq_ignore_ascii_case(&lower)) {
+        return Some(builtin.name.to_string());
+    }
+    for extension in ["toml", "urdf"] {
+        let with = format!("{spec}.{extension}");
+        if Path::new(&with).is_file() {
+            return Some(with);
+        }
+    }
+    let distance = |a: &str, b: &str| -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut row: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut previous = row[0];
+            row[0] = i + 1;
+            for (j, cb) in b.iter().enumerate() {
+                let substitution = previous + usize::from(ca != *cb);
+                previous = row[j + 1];
+                row[j + 1] = substitution.min(row[j] + 1).min(previous + 1);
+            }
+        }
+        row[b.len()]
+    };
+    names
+        .iter()
+        .map(|n| (distance(&lower, n), n))
+        .filter(|(d, _)| *d <= 2)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, n)| n.to_string())
+}
+
+/// Whether the file at `path` starts like an XML document: its first character that is not white space or a
+/// byte-order mark is `<`. False when it cannot be read.
+fn starts_like_xml(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = Vec::with_capacity(1024);
+    let read = std::fs::File::open(path).and_then(|f| f.take(1024).read_to_end(&mut head));
+    if read.is_err() {
+        return false;
+    }
+    let head = head.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&head);
+    head.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'<')
 }
 
 /// Everything that can be wrong with a robot description. Each variant names the file and, where it applies, the
@@ -285,12 +347,19 @@ impl Robot {
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum DescriptionError {
     /// The robot is neither a built-in name nor an existing file.
-    #[error("no robot `{spec}`: not a built-in description ({}) and no such file", builtin.join(", "))]
+    #[error(
+        "no robot `{spec}`: not a built-in description ({}) and no such file{}",
+        builtin.join(", "),
+        suggestion.as_ref().map_or_else(String::new, |s| format!("; did you mean `{s}`?"))
+    )]
     NotFound {
         /// What the user asked for.
         spec: String,
         /// The built-in names.
         builtin: Vec<String>,
+        /// The built-in name or the existing file the user probably meant (another case, the built-in's file name,
+        /// a typo of one or two letters).
+        suggestion: Option<String>,
     },
     /// The file could not be read.
     #[error("{file}: cannot read: {message}")]

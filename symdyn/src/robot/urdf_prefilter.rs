@@ -51,6 +51,19 @@ pub(crate) enum PrefilterError {
         /// Column of its start tag.
         column: usize,
     },
+    /// The text is a xacro file: its macros and properties must be expanded first.
+    #[error(
+        "this is a xacro file, not a URDF: `<{name}>` at line {line}, column {column}; expand it first \
+         (`xacro FILE.urdf.xacro > FILE.urdf`, from the ROS package `xacro`) and give the expanded file"
+    )]
+    Xacro {
+        /// The xacro element or the `${…}` expression met first.
+        name: String,
+        /// Its line.
+        line: usize,
+        /// Its column.
+        column: usize,
+    },
     /// The text has no element at all.
     #[error("malformed URDF: no `<robot>` element")]
     NoRoot,
@@ -192,6 +205,9 @@ pub(crate) fn prefilter(text: &str) -> Result<String, PrefilterError> {
                 let name = tag.name();
                 let element = String::from_utf8_lossy(name.as_ref()).into_owned();
                 let (line, column) = position_at(text, offset);
+                if element.starts_with("xacro:") {
+                    return Err(PrefilterError::Xacro { name: element, line, column });
+                }
                 let kept = match open.last() {
                     None if root_done => return Err(PrefilterError::SecondRoot { name: element, line, column }),
                     None if name.as_ref() == b"robot" => Some((Place::Robot, ROBOT_ATTRIBUTES)),
@@ -420,6 +436,15 @@ impl Check<'_> {
                     return Err(
                         self.error(key, format!("{which}`{entry}` overflows (beyond ±1.8e308): not a finite number"))
                     );
+                }
+                Err(_) if entry.contains("${") => {
+                    return Err(self.error(
+                        key,
+                        format!(
+                            "{which}`{entry}` is a xacro expression, not a number: expand the file with `xacro` first \
+                             (`xacro FILE.urdf.xacro > FILE.urdf`)"
+                        ),
+                    ));
                 }
                 Err(_) => return Err(self.error(key, format!("{which}`{entry}` is not a number"))),
             }
