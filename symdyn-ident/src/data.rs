@@ -246,7 +246,7 @@ impl Table {
 
     /// Parses CSV text with a header row; `file` names it in messages.
     ///
-    /// The separator is a comma, or a semicolon when the header has semicolons and no comma; a byte-order mark,
+    /// The separator is a comma, or a semicolon or a tab when the header has one and no comma; a byte-order mark,
     /// CRLF line ends, blank lines and spaces around cells are accepted.
     pub fn parse(text: &str, file: &str) -> Result<Table, DataError> {
         Table::parse_reader(text.as_bytes(), file, delimiter_of(text), text.len() as u64, &mut |_, _| {})
@@ -378,10 +378,19 @@ impl Table {
     }
 }
 
-/// The separator of CSV text: a semicolon when the header line has semicolons and no comma, else a comma.
+/// The separator of CSV text: a comma when the header line has one; else a semicolon (the CSV of a locale with
+/// decimal commas) or a tab (a spreadsheet's "tab-separated values") when the header has it; else a comma.
 fn delimiter_of(text: &str) -> u8 {
     let header = text.lines().next().unwrap_or("");
-    if header.contains(';') && !header.contains(',') { b';' } else { b',' }
+    if header.contains(',') {
+        b','
+    } else if header.contains(';') {
+        b';'
+    } else if header.contains('\t') {
+        b'\t'
+    } else {
+        b','
+    }
 }
 
 #[cfg(test)]

@@ -41,6 +41,8 @@ fn a_single_row_is_named_not_a_panic() {
 fn separators_headers_and_line_ends() {
     let semicolons = Table::parse("t;u;y\n0;1;2\n1;3;4\n", "s.csv").expect("semicolons");
     assert_eq!(semicolons.column("y").expect("y"), &[2.0, 4.0]);
+    let tabs = Table::parse("t\tu\ty\n0\t1\t2\n1\t3\t4\n", "s.tsv").expect("tabs");
+    assert_eq!(tabs.column("u").expect("u"), &[1.0, 3.0]);
     let crlf = Table::parse("\u{feff}t,u\r\n0,1\r\n1,2\r\n\r\n", "c.csv").expect("BOM, CRLF, a blank last line");
     assert_eq!(crlf.column("t").expect("t without the BOM"), &[0.0, 1.0]);
     let e = Table::parse("t,u,u\n0,1,2\n", "d.csv").expect_err("duplicate");
