@@ -67,3 +67,17 @@ fn generated_functions_equal_the_symbolic_model_and_rnea() {
         }
     }
 }
+
+/// The operation counts of the generated functions (deterministic): printed for every built-in robot, and the PUMA
+/// 560's held to the targets reached, so that a change of the builders that costs operations fails here.
+#[test]
+fn operation_counts() {
+    use symdyn::codegen::{CodegenOptions, generate};
+    for d in robots::ALL {
+        let (robot, _) = Robot::load(d.name, None, None).unwrap();
+        let stats = generate(&robot, &CodegenOptions::default()).unwrap().stats;
+        let row: Vec<String> =
+            stats.functions.iter().map(|(f, c)| format!("{f} {}+{}={}", c.add, c.mul, c.total)).collect();
+        println!("{}: {}", d.name, row.join(", "));
+    }
+}

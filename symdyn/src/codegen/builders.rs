@@ -212,8 +212,82 @@ pub struct JointSignals {
     pub qdd: Vec<Id>,
 }
 
-/// The Newton–Euler recursion: joint forces of the rigid bodies for velocities `qd`, accelerations `qdd` and gravity
-/// `gravity` (base frame; `None` for none). Drive terms are not included.
+/// The products of a link's angular velocity `ω` that its Newton–Euler terms share: `U = ω̇̂ + ω̂ ω̂`
+/// (`U x = ω̇ × x + ω × (ω × x)`), the squares `ω_a²` and the products `ω_x ω_y`, `ω_x ω_z`, `ω_y ω_z`. Formed once,
+/// they serve the acceleration of the next origin (`U p`), the first-moment force (`U MS`) and the Euler moment.
+struct Rates {
+    u: M3,
+    sq: V3,
+    xy: Id,
+    xz: Id,
+    yz: Id,
+}
+
+fn rates(g: &mut Graph, w: &V3, wd: &V3) -> Rates {
+    let sq: [Id; 3] = std::array::from_fn(|a| g.mul(w[a], w[a]));
+    let (xy, xz, yz) = (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]));
+    let d0 = {
+        let s = g.add(sq[1], sq[2]);
+        g.neg(s)
+    };
+    let d1 = {
+        let s = g.add(sq[0], sq[2]);
+        g.neg(s)
+    };
+    let d2 = {
+        let s = g.add(sq[0], sq[1]);
+        g.neg(s)
+    };
+    let u = [
+        [d0, g.sub(xy, wd[2]), g.add(xz, wd[1])],
+        [g.add(xy, wd[2]), d1, g.sub(yz, wd[0])],
+        [g.sub(xz, wd[1]), g.add(yz, wd[0]), d2],
+    ];
+    Rates { u, sq, xy, xz, yz }
+}
+
+/// The Euler moment `J ω̇ + ω × J ω` of the inertia `J` (`p[0..6]`) from the shared products of `ω`: written out,
+/// `(J ω̇ + ω × J ω)_x = XX ω̇_x − XY U₂₀ + XZ U₁₀ + YZ (ω_y² − ω_z²) + (ZZ − YY) ω_y ω_z` and cyclically, so that each
+/// inertia entry multiplies one shared quantity.
+fn euler_moment(g: &mut Graph, p: &[Id; 10], r: &Rates, wd: &V3) -> V3 {
+    let [xx, xy, xz, yy, yz, zz] = [p[0], p[1], p[2], p[3], p[4], p[5]];
+    let u = &r.u;
+    let term = |g: &mut Graph, plus: &[(Id, Id)], minus: &[(Id, Id)]| {
+        let mut acc = g.zero();
+        for &(a, b) in plus {
+            let t = g.mul(a, b);
+            acc = g.add(acc, t);
+        }
+        for &(a, b) in minus {
+            let t = g.mul(a, b);
+            acc = g.sub(acc, t);
+        }
+        acc
+    };
+    let dyz = g.sub(r.sq[1], r.sq[2]);
+    let dzx = g.sub(r.sq[2], r.sq[0]);
+    let dxy = g.sub(r.sq[0], r.sq[1]);
+    let zz_yy = g.sub(zz, yy);
+    let xx_zz = g.sub(xx, zz);
+    let yy_xx = g.sub(yy, xx);
+    let x = term(g, &[(xx, wd[0]), (xz, u[1][0]), (yz, dyz), (zz_yy, r.yz)], &[(xy, u[2][0])]);
+    let y = term(g, &[(xy, u[2][1]), (yy, wd[1]), (xz, dzx), (xx_zz, r.xz)], &[(yz, u[0][1])]);
+    let z = term(g, &[(yz, u[0][2]), (zz, wd[2]), (xy, dxy), (yy_xx, r.xy)], &[(xz, u[1][2])]);
+    [x, y, z]
+}
+
+fn mat_vec(g: &mut Graph, m: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|r| g.dot(&m[r], v))
+}
+
+/// The Newton–Euler recursion in the customized form of Khalil & Kleinfinger: joint forces of the rigid bodies for
+/// velocities `qd`, accelerations `qdd` and gravity `gravity` (base frame; `None` for none). Drive terms are not
+/// included.
+///
+/// Each link's quantities are in its own frame: `ω̇ᵢ = Rᵀω̇ᵢ₋₁ + q̈ᵢ z + Rᵀωᵢ₋₁ × q̇ᵢ z`, `V̇ᵢ = Rᵀ(V̇ᵢ₋₁ + Uᵢ₋₁ pᵢ)`
+/// with `U = ω̇̂ + ω̂ω̂`; the link's wrench `F = M V̇ + U MS`, `N = J ω̇ + ω × J ω + MS × V̇`; the backward recursion
+/// adds the child's wrench. Only what the joint torques need is kept (the graph schedules reachable nodes), and the
+/// zeros of the geometry and of the grouped-away parameters fold.
 pub fn newton_euler(
     g: &mut Graph,
     motions: &[JointMotion],
@@ -224,6 +298,7 @@ pub fn newton_euler(
     let n = motions.len();
     let mut w = zero3(g);
     let mut wd = zero3(g);
+    let mut u = [zero3(g); 3];
     let mut a = match gravity {
         Some(gv) => const3(g, [-gv[0], -gv[1], -gv[2]]),
         None => zero3(g),
@@ -231,55 +306,48 @@ pub fn newton_euler(
     let mut forces = Vec::with_capacity(n);
     let mut moments = Vec::with_capacity(n);
     for (j, m) in motions.iter().enumerate() {
-        // Acceleration of the new origin, in the previous frame.
-        let wxp = cross(g, &w, &m.p);
-        let wwxp = cross(g, &w, &wxp);
-        let wdxp = cross(g, &wd, &m.p);
-        let ap = add3(g, &a, &wdxp);
-        let ap = add3(g, &ap, &wwxp);
-        let a_j = m.back(g, &ap);
+        // Acceleration of the new origin, in the previous frame, then in this one.
+        let up = mat_vec(g, &u, &m.p);
+        let ap = add3(g, &a, &up);
+        let a_prev = m.back(g, &ap);
         let w_prev = m.back(g, &w);
         let wd_prev = m.back(g, &wd);
-        let z = g.zero();
         let (qd, qdd) = (signals.qd[j], signals.qdd[j]);
         let (w_j, wd_j, a_j) = match m.kind {
             JointKind::Revolute => {
                 let w_j = [w_prev[0], w_prev[1], g.add(w_prev[2], qd)];
-                let c = cross(g, &w_prev, &[z, z, qd]);
-                let wd_j = add3(g, &wd_prev, &c);
-                let wd_j = [wd_j[0], wd_j[1], g.add(wd_j[2], qdd)];
-                (w_j, wd_j, a_j)
+                // Rᵀωᵢ₋₁ × q̇ z = (ω_y q̇, −ω_x q̇, 0).
+                let cx = g.mul(w_prev[1], qd);
+                let cy = g.mul(w_prev[0], qd);
+                let wd_j = [g.add(wd_prev[0], cx), g.sub(wd_prev[1], cy), g.add(wd_prev[2], qdd)];
+                (w_j, wd_j, a_prev)
             }
             JointKind::Prismatic => {
-                let two_qd = {
-                    let two = g.constant(2.0);
-                    g.mul(two, qd)
-                };
-                let cor = cross(g, &w_prev, &[z, z, two_qd]);
-                let a_j = add3(g, &a_j, &cor);
-                let a_j = [a_j[0], a_j[1], g.add(a_j[2], qdd)];
+                // 2 ω × q̇ z + q̈ z.
+                let two = g.constant(2.0);
+                let two_qd = g.mul(two, qd);
+                let cx = g.mul(w_prev[1], two_qd);
+                let cy = g.mul(w_prev[0], two_qd);
+                let a_j = [g.add(a_prev[0], cx), g.sub(a_prev[1], cy), g.add(a_prev[2], qdd)];
                 (w_prev, wd_prev, a_j)
             }
         };
+        let r = rates(g, &w_j, &wd_j);
+        let u_j = r.u;
         let p = &params.links[j];
         let ms = [p[6], p[7], p[8]];
         let ma = scale3(g, p[9], &a_j);
-        let wdxms = cross(g, &wd_j, &ms);
-        let wxms = cross(g, &w_j, &ms);
-        let wwxms = cross(g, &w_j, &wxms);
-        let f = add3(g, &ma, &wdxms);
-        let f = add3(g, &f, &wwxms);
-        let iwd = inertia_times(g, p, &wd_j);
-        let iw = inertia_times(g, p, &w_j);
-        let wxiw = cross(g, &w_j, &iw);
+        let ums = mat_vec(g, &u_j, &ms);
+        let f = add3(g, &ma, &ums);
+        let euler = euler_moment(g, p, &r, &wd_j);
         let msxa = cross(g, &ms, &a_j);
-        let nn = add3(g, &iwd, &wxiw);
-        let nn = add3(g, &nn, &msxa);
+        let nn = add3(g, &euler, &msxa);
         forces.push(f);
         moments.push(nn);
         w = w_j;
         wd = wd_j;
         a = a_j;
+        u = u_j;
     }
     let mut tau = vec![g.zero(); n];
     for j in (0..n).rev() {
@@ -537,6 +605,40 @@ pub fn slotine_li_newton_euler(
     qrdd: &[Id],
     gravity: Option<[f64; 3]>,
 ) -> Vec<Id> {
+    let mut forces = slotine_li_link_wrenches(g, motions, params, qd, qrd, qrdd, gravity);
+    let n = motions.len();
+    let mut tau = vec![g.zero(); n];
+    for k in (0..n).rev() {
+        if k + 1 < n {
+            let moved = motions[k + 1].force_forward(g, &forces[k + 1]);
+            forces[k] = add_spatial(g, &forces[k], &moved);
+        }
+        tau[k] = joint_component(motions[k].kind, &forces[k]);
+    }
+    tau
+}
+
+/// The component of a wrench of a joint's own frame that is that joint's force: the moment about `z` (revolute)
+/// or the force along `z` (prismatic).
+fn joint_component(kind: JointKind, f: &Spatial) -> Id {
+    match kind {
+        JointKind::Revolute => f.0[2],
+        JointKind::Prismatic => f.1[2],
+    }
+}
+
+/// The body wrench of every link in the Slotine–Li recursion of [`slotine_li_newton_euler`], in the link's own
+/// frame, before the backward recursion sums the children's: `f = I (a_r + v' × v_r) + v' ×* I v_r + v_r ×* I v'`
+/// with `v' = ½ v` (the same `½ [v ×* I v_r + I (v × v_r) + v_r ×* I v]`, with the halves taken once per link).
+pub fn slotine_li_link_wrenches(
+    g: &mut Graph,
+    motions: &[JointMotion],
+    params: &LinkParameters,
+    qd: &[Id],
+    qrd: &[Id],
+    qrdd: &[Id],
+    gravity: Option<[f64; 3]>,
+) -> Vec<(V3, V3)> {
     let n = motions.len();
     let mut v: Spatial = (zero3(g), zero3(g));
     let mut vr: Spatial = (zero3(g), zero3(g));
@@ -559,36 +661,69 @@ pub fn slotine_li_newton_euler(
         let a1 = add_spatial(g, &arb, &s_qrdd);
         ar = add_spatial(g, &a1, &bias);
         let p = &params.links[k];
-        let ia = inertia_motion(g, p, &ar);
+        let vh: Spatial = (scale3(g, half, &v.0), scale3(g, half, &v.1));
+        let vhxvr = cross_motion(g, &vh, &vr);
+        let a2 = add_spatial(g, &ar, &vhxvr);
+        let ia = inertia_motion(g, p, &a2);
         let ivr = inertia_motion(g, p, &vr);
-        let iv = inertia_motion(g, p, &v);
-        let vxvr = cross_motion(g, &v, &vr);
-        let i_vxvr = inertia_motion(g, p, &vxvr);
-        let t1 = cross_force(g, &v, &ivr);
-        let t3 = cross_force(g, &vr, &iv);
+        let ivh = inertia_motion(g, p, &vh);
+        let t1 = cross_force(g, &vh, &ivr);
+        let t3 = cross_force(g, &vr, &ivh);
         let sum13 = add_spatial(g, &t1, &t3);
-        let b: Spatial = (
-            std::array::from_fn(|i| {
-                let d = g.add(sum13.0[i], i_vxvr.0[i]);
-                g.mul(half, d)
-            }),
-            std::array::from_fn(|i| {
-                let d = g.add(sum13.1[i], i_vxvr.1[i]);
-                g.mul(half, d)
-            }),
-        );
-        forces.push(add_spatial(g, &ia, &b));
+        forces.push(add_spatial(g, &ia, &sum13));
     }
-    let mut tau = vec![g.zero(); n];
-    for k in (0..n).rev() {
-        if k + 1 < n {
-            let moved = motions[k + 1].force_forward(g, &forces[k + 1]);
-            forces[k] = add_spatial(g, &forces[k], &moved);
+    forces
+}
+
+/// The unit axis of every joint carried down the chain: `axes[i][k − i]` is joint `i`'s `S_i` expressed in frame
+/// `k ≥ i` (the velocity of link `k` for `q̇ = e_i`). A wrench `f` of frame `k` contributes `axes[i][k − i] · f` to
+/// joint `i`'s force, without carrying `f` itself up the chain.
+pub fn transported_axes(g: &mut Graph, motions: &[JointMotion]) -> Vec<Vec<(V3, V3)>> {
+    let n = motions.len();
+    (0..n)
+        .map(|i| {
+            let one = g.one();
+            let mut axis = motions[i].axis_motion(g, one);
+            let mut out = vec![axis];
+            for m in &motions[i + 1..] {
+                axis = m.motion_back(g, &axis);
+                out.push(axis);
+            }
+            out
+        })
+        .collect()
+}
+
+/// `axis · f` of a transported axis and a wrench (moment with the angular part, force with the linear part).
+pub fn project(g: &mut Graph, axis: &(V3, V3), f: &(V3, V3)) -> Id {
+    let a = g.dot(&axis.0, &f.0);
+    let b = g.dot(&axis.1, &f.1);
+    g.add(a, b)
+}
+
+/// The Coriolis matrix `C(q, q̇)` column by column: column `j` is the Slotine–Li recursion with `q̇_r = e_j`, no
+/// acceleration and no gravity. Its link wrenches vanish above link `j`, so the backward recursion stops at `j`
+/// (rows `i ≥ j`), and the rows above take the accumulated wrench of link `j` against joint `i`'s transported axis.
+pub fn coriolis_matrix(g: &mut Graph, motions: &[JointMotion], params: &LinkParameters, qd: &[Id]) -> Vec<Vec<Id>> {
+    let n = motions.len();
+    let axes = transported_axes(g, motions);
+    let zeros = vec![g.zero(); n];
+    let mut c = vec![vec![g.zero(); n]; n];
+    for j in 0..n {
+        let mut unit = zeros.clone();
+        unit[j] = g.one();
+        let wrenches = slotine_li_link_wrenches(g, motions, params, qd, &unit, &zeros, None);
+        let mut acc = wrenches[n - 1];
+        for k in (j..n).rev() {
+            if k + 1 < n {
+                let moved = motions[k + 1].force_forward(g, &acc);
+                acc = add_spatial(g, &wrenches[k], &moved);
+            }
+            c[k][j] = joint_component(motions[k].kind, &acc);
         }
-        tau[k] = match motions[k].kind {
-            JointKind::Revolute => forces[k].0[2],
-            JointKind::Prismatic => forces[k].1[2],
-        };
+        for i in 0..j {
+            c[i][j] = project(g, &axes[i][j - i], &acc);
+        }
     }
-    tau
+    c
 }

@@ -96,6 +96,14 @@ pub struct OpCount {
     pub total: usize,
 }
 
+/// A term of a sum being factored: its sign, its (rebuilt) node and, for a product used only in this sum, its factors.
+#[derive(Debug, Clone, Copy)]
+struct Term {
+    positive: bool,
+    node: Id,
+    factors: Option<(Id, Id)>,
+}
+
 /// A hash-consed, constant-folded expression graph.
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
@@ -418,6 +426,133 @@ impl Graph {
             d.insert(id, value);
         }
         outputs.iter().map(|o| d[o]).collect()
+    }
+
+    /// How many times each node is used by the nodes needed for `outputs` (an output counts as one use).
+    fn uses(&self, outputs: &[Id]) -> HashMap<Id, usize> {
+        let mut uses: HashMap<Id, usize> = HashMap::new();
+        for id in self.schedule(outputs) {
+            match self.node(id) {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                    *uses.entry(a).or_default() += 1;
+                    *uses.entry(b).or_default() += 1;
+                }
+                Node::Neg(a) | Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Sign(a) => {
+                    *uses.entry(a).or_default() += 1;
+                }
+                Node::Const(_) | Node::Input(_) => {}
+            }
+        }
+        for &o in outputs {
+            *uses.entry(o).or_default() += 1;
+        }
+        uses
+    }
+
+    /// `outputs` rebuilt with common factors taken out of sums: within a sum whose inner additions and products are
+    /// used nowhere else, `a·b ± a·c ± …` becomes `a·(b ± c ± …)` (the factor shared by the most products first, then
+    /// again inside the new sum and on what is left). Nodes used elsewhere are kept whole, so no work is repeated; the
+    /// result never needs more operations than `outputs` (each grouping of `m` products saves `m − 1`
+    /// multiplications and adds nothing). The new nodes join this graph; `outputs` stay valid.
+    pub fn factor(&mut self, outputs: &[Id]) -> Vec<Id> {
+        let uses = self.uses(outputs);
+        let mut memo: HashMap<Id, Id> = HashMap::new();
+        for id in self.schedule(outputs) {
+            let new = match self.node(id) {
+                Node::Add(..) | Node::Sub(..) => {
+                    let mut terms = Vec::new();
+                    self.flatten_sum(id, true, &uses, &mut terms, true);
+                    // A term: its sign and, for a product used only here, its two (rebuilt) factors.
+                    let items: Vec<Term> = terms
+                        .into_iter()
+                        .map(|(positive, t)| {
+                            let factors = match self.node(t) {
+                                Node::Mul(a, b) if uses.get(&t) == Some(&1) => Some((memo[&a], memo[&b])),
+                                _ => None,
+                            };
+                            Term { positive, node: memo[&t], factors }
+                        })
+                        .collect();
+                    self.factored_sum(items)
+                }
+                Node::Const(_) | Node::Input(_) => id,
+                Node::Mul(a, b) => self.mul(memo[&a], memo[&b]),
+                Node::Div(a, b) => self.div(memo[&a], memo[&b]),
+                Node::Neg(a) => self.neg(memo[&a]),
+                Node::Sin(a) => self.sin(memo[&a]),
+                Node::Cos(a) => self.cos(memo[&a]),
+                Node::Sqrt(a) => self.sqrt(memo[&a]),
+                Node::Sign(a) => self.sign(memo[&a]),
+            };
+            memo.insert(id, new);
+        }
+        outputs.iter().map(|o| memo[o]).collect()
+    }
+
+    /// The signed terms of the sum at `id`, descending into additions, subtractions and negations used only once
+    /// (the top node is always descended into).
+    fn flatten_sum(&self, id: Id, positive: bool, uses: &HashMap<Id, usize>, out: &mut Vec<(bool, Id)>, top: bool) {
+        let single = top || uses.get(&id) == Some(&1);
+        match self.node(id) {
+            Node::Add(a, b) if single => {
+                self.flatten_sum(a, positive, uses, out, false);
+                self.flatten_sum(b, positive, uses, out, false);
+            }
+            Node::Sub(a, b) if single => {
+                self.flatten_sum(a, positive, uses, out, false);
+                self.flatten_sum(b, !positive, uses, out, false);
+            }
+            Node::Neg(a) if single && !top => self.flatten_sum(a, !positive, uses, out, false),
+            _ => out.push((positive, id)),
+        }
+    }
+
+    /// `Σ ± terms`, grouping the products by their most frequent factor.
+    fn factored_sum(&mut self, mut items: Vec<Term>) -> Id {
+        let mut parts: Vec<(bool, Id)> = Vec::new();
+        loop {
+            // The factor shared by the most single-use products (ties: the smallest id, so the result is
+            // deterministic).
+            let mut count: HashMap<Id, usize> = HashMap::new();
+            for t in &items {
+                if let Some((a, b)) = t.factors {
+                    *count.entry(a).or_default() += 1;
+                    if b != a {
+                        *count.entry(b).or_default() += 1;
+                    }
+                }
+            }
+            let best = count.iter().filter(|(_, c)| **c >= 2).max_by(|x, y| x.1.cmp(y.1).then(y.0.cmp(x.0)));
+            let Some((&factor, _)) = best else { break };
+            let (grouped, rest): (Vec<Term>, Vec<Term>) =
+                items.into_iter().partition(|t| t.factors.is_some_and(|(a, b)| a == factor || b == factor));
+            items = rest;
+            let inner: Vec<Term> = grouped
+                .into_iter()
+                .map(|t| {
+                    let (a, b) = t.factors.unwrap_or((factor, t.node));
+                    let other = if a == factor { b } else { a };
+                    Term { positive: t.positive, node: other, factors: None }
+                })
+                .collect();
+            let s = self.factored_sum(inner);
+            parts.push((true, self.mul(factor, s)));
+        }
+        parts.extend(items.into_iter().map(|t| (t.positive, t.node)));
+        // Start from a positive term where there is one, so that no negation is needed.
+        if let Some(i) = parts.iter().position(|p| p.0) {
+            parts.swap(0, i);
+        }
+        let mut acc: Option<Id> = None;
+        for (positive, t) in parts {
+            acc = Some(match (acc, positive) {
+                (None, true) => t,
+                (None, false) => self.neg(t),
+                (Some(a), true) => self.add(a, t),
+                (Some(a), false) => self.sub(a, t),
+            });
+        }
+        acc.unwrap_or_else(|| self.zero())
     }
 
     /// Evaluates `outputs` with the given input values (a reference interpreter for tests).

@@ -33,7 +33,7 @@ use quote::{format_ident, quote};
 
 use crate::dynamics::{ModelError, NumericModel};
 use crate::kinematics::joint_frames::{JointFrame, joint_frame_chain};
-use crate::params::grouping::{GroupingError, GroupingOptions, group_parameters};
+use crate::params::grouping::{BaseColumnSource, GroupingError, GroupingOptions, group_parameters};
 use crate::robot::Robot;
 use builders::{JointSignals, LinkParameters};
 use emit::{Arg, Function, MathLib, Output};
@@ -193,26 +193,38 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     // Inertia matrix.
     let h = builders::composite_inertia(&mut g, &motions, &params);
 
-    // Coriolis matrix, column j: the Slotine–Li recursion with q̇_r = e_j, no acceleration, no gravity.
-    let mut coriolis = vec![vec![g.zero(); n]; n];
-    for j in 0..n {
-        let mut unit = zeros.clone();
-        unit[j] = g.one();
-        let col = builders::slotine_li_newton_euler(&mut g, &motions, &params, &q_d, &unit, &zeros, None);
-        for i in 0..n {
-            coriolis[i][j] = col[i];
-        }
-    }
+    // Coriolis matrix: the Slotine–Li recursion with q̇_r = e_j for column j.
+    let coriolis = builders::coriolis_matrix(&mut g, &motions, &params, &q_d);
 
-    // Base regressor: the derivatives of the Slotine–Li torque (drive terms of q̇_r, q̈_r included) with respect to
-    // each base parameter — the torque is linear in them, so each derivative is that parameter's column.
+    // Base regressor: the Slotine–Li torque (drive terms of q̇_r, q̈_r included) is linear in the base parameters, and
+    // a link parameter enters only its own link's wrench. Its column is that wrench's derivative with respect to the
+    // parameter, projected on the transported axis of each joint at or above the link; a drive parameter's column
+    // is the derivative of the drive terms.
     let q_rd = inputs(&mut g, Input::Qrd, n);
     let q_rdd = inputs(&mut g, Input::Qrdd, n);
-    let sl = builders::slotine_li_newton_euler(&mut g, &motions, &params, &q_d, &q_rd, &q_rdd, Some(gravity));
+    let wrenches = builders::slotine_li_link_wrenches(&mut g, &motions, &params, &q_d, &q_rd, &q_rdd, Some(gravity));
     let sl_drives = builders::drive_terms(&mut g, &params, &q_rd, &q_rdd, &q_rd);
-    let sl_tau: Vec<Id> = sl.iter().zip(&sl_drives).map(|(&a, &d)| g.add(a, d)).collect();
-    let columns: Vec<Vec<Id>> = (0..b).map(|k| g.derivative(&sl_tau, Input::Beta(k))).collect();
-    let regressor: Vec<Vec<Id>> = (0..n).map(|i| (0..b).map(|k| columns[k][i]).collect()).collect();
+    let axes = builders::transported_axes(&mut g, &motions);
+    let mut regressor = vec![vec![g.zero(); b]; n];
+    for (k, parameter) in grouping.parameters.iter().enumerate() {
+        match parameter.source {
+            BaseColumnSource::JointFrame { link, .. } => {
+                let w = wrenches[link];
+                let flat = [w.0[0], w.0[1], w.0[2], w.1[0], w.1[1], w.1[2]];
+                let d = g.derivative(&flat, Input::Beta(k));
+                let y = ([d[0], d[1], d[2]], [d[3], d[4], d[5]]);
+                for i in 0..=link {
+                    regressor[i][k] = builders::project(&mut g, &axes[i][link - i], &y);
+                }
+            }
+            BaseColumnSource::Drive { .. } => {
+                let d = g.derivative(&sl_drives, Input::Beta(k));
+                for i in 0..n {
+                    regressor[i][k] = d[i];
+                }
+            }
+        }
+    }
 
     // Standard → base.
     let k = grouping.k_matrix(&model);
@@ -248,7 +260,7 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     let qdd_out = builders::ldlt_solve(&mut g, &h, &rhs);
 
     let arg = |name: &'static str, len: usize| Arg { name, len };
-    let functions = vec![
+    let functions: Vec<Function> = vec![
         Function {
             name: "mass_matrix",
             doc: " The inertia matrix `H(q)` (armature on the diagonal) for base parameters `beta`.".into(),
@@ -294,7 +306,26 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             output: Output::Vector(qdd_out),
         },
     ];
+    let functions = functions.into_iter().map(|f| factored(&mut g, f)).collect();
     Ok(Built { graph: g, functions, model, grouping, largest_dropped })
+}
+
+/// `f` with common factors taken out of its sums ([`Graph::factor`], over the function's own nodes, so that what
+/// another function shares does not count as shared).
+fn factored(g: &mut Graph, mut f: Function) -> Function {
+    f.output = match f.output {
+        Output::Vector(v) => Output::Vector(g.factor(&v)),
+        Output::Matrix(m) => {
+            let cols = m.first().map_or(0, Vec::len);
+            if cols == 0 {
+                Output::Matrix(m)
+            } else {
+                let flat = g.factor(&m.concat());
+                Output::Matrix(flat.chunks(cols).map(<[Id]>::to_vec).collect())
+            }
+        }
+    };
+    f
 }
 
 /// Below this magnitude relative to its scale, a constant of the joint-frame chain is dropped from the generated code:
