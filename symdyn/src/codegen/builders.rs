@@ -196,14 +196,6 @@ pub fn base_link_parameters(g: &mut Graph, grouping: &Grouping, layout: &Paramet
     LinkParameters { links, drives }
 }
 
-fn inertia_times(g: &mut Graph, p: &[Id; 10], w: &V3) -> V3 {
-    let i = [[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]];
-    std::array::from_fn(|r| {
-        let t: Vec<Id> = (0..3).map(|k| g.mul(i[r][k], w[k])).collect();
-        g.sum(&t)
-    })
-}
-
 /// Joint-space inputs of a recursion: each entry a node (an input or a constant zero).
 pub struct JointSignals {
     /// Velocities.
@@ -212,9 +204,12 @@ pub struct JointSignals {
     pub qdd: Vec<Id>,
 }
 
-/// The products of a link's angular velocity `ω` that its Newton–Euler terms share: `U = ω̇̂ + ω̂ ω̂`
-/// (`U x = ω̇ × x + ω × (ω × x)`), the squares `ω_a²` and the products `ω_x ω_y`, `ω_x ω_z`, `ω_y ω_z`. Formed once,
-/// they serve the acceleration of the next origin (`U p`), the first-moment force (`U MS`) and the Euler moment.
+/// The products of a link's angular velocities that its Newton–Euler terms share. For the velocity `ω` and the
+/// reference velocity `ω_r` (the same for the plain recursion) and the reference angular acceleration `Φ`:
+/// `P_aa = ω_a ω_r,a`, `P_ab = ½ (ω_a ω_r,b + ω_b ω_r,a)` (`ω_a ω_b` when `ω_r = ω`), and
+/// `U = Φ̂ + ½ (ω̂ ω̂_r + ω̂_r ω̂)`, whose off-diagonal entries are `P_ab ± Φ_c` and whose diagonal is
+/// `−(P_bb + P_cc)`. Formed once, they serve the acceleration of the next origin (`U p`), the first-moment force
+/// (`U MS`) and the Euler moment.
 struct Rates {
     u: M3,
     sq: V3,
@@ -223,9 +218,20 @@ struct Rates {
     yz: Id,
 }
 
-fn rates(g: &mut Graph, w: &V3, wd: &V3) -> Rates {
-    let sq: [Id; 3] = std::array::from_fn(|a| g.mul(w[a], w[a]));
-    let (xy, xz, yz) = (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]));
+fn rates(g: &mut Graph, w: &V3, wr: &V3, wd: &V3) -> Rates {
+    let sq: [Id; 3] = std::array::from_fn(|a| g.mul(w[a], wr[a]));
+    let (xy, xz, yz) = if w == wr {
+        (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]))
+    } else {
+        let half = g.constant(0.5);
+        let wh = scale3(g, half, w);
+        let sym = |g: &mut Graph, a: usize, b: usize| {
+            let x = g.mul(wh[a], wr[b]);
+            let y = g.mul(wh[b], wr[a]);
+            g.add(x, y)
+        };
+        (sym(g, 0, 1), sym(g, 0, 2), sym(g, 1, 2))
+    };
     let d0 = {
         let s = g.add(sq[1], sq[2]);
         g.neg(s)
@@ -246,9 +252,10 @@ fn rates(g: &mut Graph, w: &V3, wd: &V3) -> Rates {
     Rates { u, sq, xy, xz, yz }
 }
 
-/// The Euler moment `J ω̇ + ω × J ω` of the inertia `J` (`p[0..6]`) from the shared products of `ω`: written out,
-/// `(J ω̇ + ω × J ω)_x = XX ω̇_x − XY U₂₀ + XZ U₁₀ + YZ (ω_y² − ω_z²) + (ZZ − YY) ω_y ω_z` and cyclically, so that each
-/// inertia entry multiplies one shared quantity.
+/// The Euler moment `J Φ + ½ (ω × J ω_r + ω_r × J ω)` (`J ω̇ + ω × J ω` when `ω_r = ω`) of the inertia `J`
+/// (`p[0..6]`) from the shared products of [`Rates`]: written out, its `x` component is
+/// `XX Φ_x − XY U₂₀ + XZ U₁₀ + YZ (P_yy − P_zz) + (ZZ − YY) P_yz`, and cyclically, so that each inertia entry
+/// multiplies one shared quantity.
 fn euler_moment(g: &mut Graph, p: &[Id; 10], r: &Rates, wd: &V3) -> V3 {
     let [xx, xy, xz, yy, yz, zz] = [p[0], p[1], p[2], p[3], p[4], p[5]];
     let u = &r.u;
@@ -282,12 +289,7 @@ fn mat_vec(g: &mut Graph, m: &M3, v: &V3) -> V3 {
 
 /// The Newton–Euler recursion in the customized form of Khalil & Kleinfinger: joint forces of the rigid bodies for
 /// velocities `qd`, accelerations `qdd` and gravity `gravity` (base frame; `None` for none). Drive terms are not
-/// included.
-///
-/// Each link's quantities are in its own frame: `ω̇ᵢ = Rᵀω̇ᵢ₋₁ + q̈ᵢ z + Rᵀωᵢ₋₁ × q̇ᵢ z`, `V̇ᵢ = Rᵀ(V̇ᵢ₋₁ + Uᵢ₋₁ pᵢ)`
-/// with `U = ω̇̂ + ω̂ω̂`; the link's wrench `F = M V̇ + U MS`, `N = J ω̇ + ω × J ω + MS × V̇`; the backward recursion
-/// adds the child's wrench. Only what the joint torques need is kept (the graph schedules reachable nodes), and the
-/// zeros of the geometry and of the grouped-away parameters fold.
+/// included. It is [`link_wrenches`] with `q̇_r = q̇`, summed by [`joint_forces`].
 pub fn newton_euler(
     g: &mut Graph,
     motions: &[JointMotion],
@@ -295,77 +297,116 @@ pub fn newton_euler(
     signals: &JointSignals,
     gravity: Option<[f64; 3]>,
 ) -> Vec<Id> {
+    let wrenches = link_wrenches(g, motions, params, &signals.qd, &signals.qd, &signals.qdd, gravity);
+    joint_forces(g, motions, wrenches)
+}
+
+/// The backward recursion: each link's wrench plus its child's carried into its frame, and each joint's component.
+pub fn joint_forces(g: &mut Graph, motions: &[JointMotion], mut wrenches: Vec<(V3, V3)>) -> Vec<Id> {
+    let n = motions.len();
+    let mut tau = vec![g.zero(); n];
+    for j in (0..n).rev() {
+        if j + 1 < n {
+            let moved = motions[j + 1].force_forward(g, &wrenches[j + 1]);
+            wrenches[j] = add_spatial(g, &wrenches[j], &moved);
+        }
+        tau[j] = joint_component(motions[j].kind, &wrenches[j]);
+    }
+    tau
+}
+
+/// The wrench (moment, force) of every link about its frame origin, in its own frame, in the Slotine–Li form of the
+/// Newton–Euler recursion (`q̇_r = q̇` gives the plain recursion), customized after Khalil & Kleinfinger.
+///
+/// Forward, for a revolute joint: `ω = Rᵀω₋ + q̇ z`, `ω_r = Rᵀω_r₋ + q̇_r z`, `ω̇_r = Rᵀω̇_r₋ + q̈_r z + Rᵀω_r₋ × q̇ z`,
+/// `Φ = ω̇_r + ½ ω × ω_r`, and the acceleration of the origin `V̇_r = Rᵀ(V̇_r₋ + U₋ p)` (`V̇_r = −g` at the base)
+/// with `U` of [`Rates`]; a prismatic joint adds `q̈_r z + ω_r × q̇ z + ω × q̇_r z` to `V̇_r` instead. The link's
+/// wrench is `F = M V̇_r + U MS`, `N = J Φ + ½ (ω × J ω_r + ω_r × J ω) + MS × V̇_r`.
+///
+/// Why this is the Christoffel-consistent Slotine–Li recursion: the spatial form `f = I (a_r + ½ v × v_r) +
+/// ½ v ×* I v_r + ½ v_r ×* I v` (Echeandia & Wensing, 2021, carried into link coordinates) splits into these
+/// moments and forces by the Jacobi identity, with `V̇_r = a_r,lin + ω × v_r,lin`; the linear reference velocity
+/// then drops out, and `V̇_r` obeys the recursion above because `ω̇_r × x + ω × (ω_r × x) = U x` (Jacobi again).
+pub fn link_wrenches(
+    g: &mut Graph,
+    motions: &[JointMotion],
+    params: &LinkParameters,
+    qd: &[Id],
+    qrd: &[Id],
+    qrdd: &[Id],
+    gravity: Option<[f64; 3]>,
+) -> Vec<(V3, V3)> {
     let n = motions.len();
     let mut w = zero3(g);
-    let mut wd = zero3(g);
+    let mut wr = zero3(g);
+    let mut wrd = zero3(g);
     let mut u = [zero3(g); 3];
     let mut a = match gravity {
         Some(gv) => const3(g, [-gv[0], -gv[1], -gv[2]]),
         None => zero3(g),
     };
-    let mut forces = Vec::with_capacity(n);
-    let mut moments = Vec::with_capacity(n);
+    let half = g.constant(0.5);
+    let mut wrenches = Vec::with_capacity(n);
     for (j, m) in motions.iter().enumerate() {
         // Acceleration of the new origin, in the previous frame, then in this one.
         let up = mat_vec(g, &u, &m.p);
         let ap = add3(g, &a, &up);
         let a_prev = m.back(g, &ap);
         let w_prev = m.back(g, &w);
-        let wd_prev = m.back(g, &wd);
-        let (qd, qdd) = (signals.qd[j], signals.qdd[j]);
-        let (w_j, wd_j, a_j) = match m.kind {
+        let wr_prev = if wr == w { w_prev } else { m.back(g, &wr) };
+        let wrd_prev = m.back(g, &wrd);
+        let (qd, qrd, qrdd) = (qd[j], qrd[j], qrdd[j]);
+        let (w_j, wr_j, wrd_j, a_j) = match m.kind {
             JointKind::Revolute => {
                 let w_j = [w_prev[0], w_prev[1], g.add(w_prev[2], qd)];
-                // Rᵀωᵢ₋₁ × q̇ z = (ω_y q̇, −ω_x q̇, 0).
-                let cx = g.mul(w_prev[1], qd);
-                let cy = g.mul(w_prev[0], qd);
-                let wd_j = [g.add(wd_prev[0], cx), g.sub(wd_prev[1], cy), g.add(wd_prev[2], qdd)];
-                (w_j, wd_j, a_prev)
+                let wr_j = if wr == w && qrd == qd { w_j } else { [wr_prev[0], wr_prev[1], g.add(wr_prev[2], qrd)] };
+                // Rᵀω_r₋ × q̇ z = (ω_r,y q̇, −ω_r,x q̇, 0).
+                let cx = g.mul(wr_prev[1], qd);
+                let cy = g.mul(wr_prev[0], qd);
+                let wrd_j = [g.add(wrd_prev[0], cx), g.sub(wrd_prev[1], cy), g.add(wrd_prev[2], qrdd)];
+                (w_j, wr_j, wrd_j, a_prev)
             }
             JointKind::Prismatic => {
-                // 2 ω × q̇ z + q̈ z.
-                let two = g.constant(2.0);
-                let two_qd = g.mul(two, qd);
-                let cx = g.mul(w_prev[1], two_qd);
-                let cy = g.mul(w_prev[0], two_qd);
-                let a_j = [g.add(a_prev[0], cx), g.sub(a_prev[1], cy), g.add(a_prev[2], qdd)];
-                (w_prev, wd_prev, a_j)
+                // ω_r × q̇ z + ω × q̇_r z + q̈_r z (2 ω × q̇ z + q̈ z when q̇_r = q̇).
+                let cx = {
+                    let x = g.mul(wr_prev[1], qd);
+                    let y = g.mul(w_prev[1], qrd);
+                    g.add(x, y)
+                };
+                let cy = {
+                    let x = g.mul(wr_prev[0], qd);
+                    let y = g.mul(w_prev[0], qrd);
+                    g.add(x, y)
+                };
+                let a_j = [g.add(a_prev[0], cx), g.sub(a_prev[1], cy), g.add(a_prev[2], qrdd)];
+                (w_prev, wr_prev, wrd_prev, a_j)
             }
         };
-        let r = rates(g, &w_j, &wd_j);
-        let u_j = r.u;
+        // Φ = ω̇_r + ½ ω × ω_r (ω̇ when ω_r = ω: the cross product folds to zero).
+        let phi = if w_j == wr_j {
+            wrd_j
+        } else {
+            let wh = scale3(g, half, &w_j);
+            let c = cross(g, &wh, &wr_j);
+            add3(g, &wrd_j, &c)
+        };
+        let r = rates(g, &w_j, &wr_j, &phi);
         let p = &params.links[j];
         let ms = [p[6], p[7], p[8]];
         let ma = scale3(g, p[9], &a_j);
-        let ums = mat_vec(g, &u_j, &ms);
+        let ums = mat_vec(g, &r.u, &ms);
         let f = add3(g, &ma, &ums);
-        let euler = euler_moment(g, p, &r, &wd_j);
+        let euler = euler_moment(g, p, &r, &phi);
         let msxa = cross(g, &ms, &a_j);
         let nn = add3(g, &euler, &msxa);
-        forces.push(f);
-        moments.push(nn);
+        wrenches.push((nn, f));
         w = w_j;
-        wd = wd_j;
+        wr = wr_j;
+        wrd = wrd_j;
         a = a_j;
-        u = u_j;
+        u = r.u;
     }
-    let mut tau = vec![g.zero(); n];
-    for j in (0..n).rev() {
-        if j + 1 < n {
-            let m = &motions[j + 1];
-            let rf = m.forward(g, &forces[j + 1]);
-            let rn = m.forward(g, &moments[j + 1]);
-            let pxrf = cross(g, &m.p, &rf);
-            forces[j] = add3(g, &forces[j], &rf);
-            let s = add3(g, &moments[j], &rn);
-            moments[j] = add3(g, &s, &pxrf);
-        }
-        tau[j] = match motions[j].kind {
-            JointKind::Revolute => moments[j][2],
-            JointKind::Prismatic => forces[j][2],
-        };
-    }
-    tau
+    wrenches
 }
 
 /// `Ia q̈ + Fv q̇ + Fc sign(q̇) + Fo` of every joint (entries whose parameter is zero fold away).
@@ -533,32 +574,6 @@ pub fn ldlt_solve(g: &mut Graph, h: &[Vec<Id>], b: &[Id]) -> Vec<Id> {
 /// A spatial motion or force vector in link coordinates: angular (or moment) part, linear (or force) part.
 type Spatial = (V3, V3);
 
-/// `m₁ × m₂` for motion vectors.
-fn cross_motion(g: &mut Graph, a: &Spatial, b: &Spatial) -> Spatial {
-    let w = cross(g, &a.0, &b.0);
-    let t1 = cross(g, &a.0, &b.1);
-    let t2 = cross(g, &a.1, &b.0);
-    (w, add3(g, &t1, &t2))
-}
-
-/// `m ×* f` (motion vector acting on a force vector).
-fn cross_force(g: &mut Graph, m: &Spatial, f: &Spatial) -> Spatial {
-    let t1 = cross(g, &m.0, &f.0);
-    let t2 = cross(g, &m.1, &f.1);
-    (add3(g, &t1, &t2), cross(g, &m.0, &f.1))
-}
-
-/// `I m` for the spatial inertia about the link-frame origin: `(Ī ω + h × v, M v − h × ω)`.
-fn inertia_motion(g: &mut Graph, p: &[Id; 10], m: &Spatial) -> Spatial {
-    let h = [p[6], p[7], p[8]];
-    let iw = inertia_times(g, p, &m.0);
-    let hxv = cross(g, &h, &m.1);
-    let mv = scale3(g, p[9], &m.1);
-    let hxw = cross(g, &h, &m.0);
-    let lin = [g.sub(mv[0], hxw[0]), g.sub(mv[1], hxw[1]), g.sub(mv[2], hxw[2])];
-    (add3(g, &iw, &hxv), lin)
-}
-
 fn add_spatial(g: &mut Graph, a: &Spatial, b: &Spatial) -> Spatial {
     (add3(g, &a.0, &b.0), add3(g, &a.1, &b.1))
 }
@@ -587,37 +602,6 @@ impl JointMotion {
     }
 }
 
-/// The Slotine–Li form of the Newton–Euler recursion: `H q̈_r + C(q, q̇) q̇_r + D` with the Christoffel-consistent
-/// `C` (no drive terms). With spatial velocities `v_k` (from `q̇`) and `v_r,k` (from `q̇_r`) in link coordinates,
-/// `a_r,k = X a_r,p + S q̈_r + v_r,k × S q̇_k` (the link-frame derivative of `J q̇_r` along the motion), and the body
-/// force `f_k = I a_r,k + ½ [v ×* I v_r + I (v × v_r) + v_r ×* I v]`.
-///
-/// Why: in ground coordinates the Christoffel matrix is `Σ J̃ᵀ (Ĩ J̃̇ + B̃(ṽ) J̃)` with
-/// `B(v) = ½ [(v×*) I − I (v×) + (I v)×̄*]` (Echeandia & Wensing, 2021); carried into link coordinates,
-/// `J̃̇ = X (J̇ + v × J)`, which adds `I (v × v_r)` to the `−½ I (v × v_r)` of `B`. With `q̇_r = q̇` it is the usual
-/// recursion.
-pub fn slotine_li_newton_euler(
-    g: &mut Graph,
-    motions: &[JointMotion],
-    params: &LinkParameters,
-    qd: &[Id],
-    qrd: &[Id],
-    qrdd: &[Id],
-    gravity: Option<[f64; 3]>,
-) -> Vec<Id> {
-    let mut forces = slotine_li_link_wrenches(g, motions, params, qd, qrd, qrdd, gravity);
-    let n = motions.len();
-    let mut tau = vec![g.zero(); n];
-    for k in (0..n).rev() {
-        if k + 1 < n {
-            let moved = motions[k + 1].force_forward(g, &forces[k + 1]);
-            forces[k] = add_spatial(g, &forces[k], &moved);
-        }
-        tau[k] = joint_component(motions[k].kind, &forces[k]);
-    }
-    tau
-}
-
 /// The component of a wrench of a joint's own frame that is that joint's force: the moment about `z` (revolute)
 /// or the force along `z` (prismatic).
 fn joint_component(kind: JointKind, f: &Spatial) -> Id {
@@ -625,54 +609,6 @@ fn joint_component(kind: JointKind, f: &Spatial) -> Id {
         JointKind::Revolute => f.0[2],
         JointKind::Prismatic => f.1[2],
     }
-}
-
-/// The body wrench of every link in the Slotine–Li recursion of [`slotine_li_newton_euler`], in the link's own
-/// frame, before the backward recursion sums the children's: `f = I (a_r + v' × v_r) + v' ×* I v_r + v_r ×* I v'`
-/// with `v' = ½ v` (the same `½ [v ×* I v_r + I (v × v_r) + v_r ×* I v]`, with the halves taken once per link).
-pub fn slotine_li_link_wrenches(
-    g: &mut Graph,
-    motions: &[JointMotion],
-    params: &LinkParameters,
-    qd: &[Id],
-    qrd: &[Id],
-    qrdd: &[Id],
-    gravity: Option<[f64; 3]>,
-) -> Vec<(V3, V3)> {
-    let n = motions.len();
-    let mut v: Spatial = (zero3(g), zero3(g));
-    let mut vr: Spatial = (zero3(g), zero3(g));
-    let mut ar: Spatial = match gravity {
-        Some(gv) => (zero3(g), const3(g, [-gv[0], -gv[1], -gv[2]])),
-        None => (zero3(g), zero3(g)),
-    };
-    let half = g.constant(0.5);
-    let mut forces: Vec<Spatial> = Vec::with_capacity(n);
-    for (k, m) in motions.iter().enumerate() {
-        let s_qd = m.axis_motion(g, qd[k]);
-        let s_qrd = m.axis_motion(g, qrd[k]);
-        let s_qrdd = m.axis_motion(g, qrdd[k]);
-        let vb = m.motion_back(g, &v);
-        v = add_spatial(g, &vb, &s_qd);
-        let vrb = m.motion_back(g, &vr);
-        vr = add_spatial(g, &vrb, &s_qrd);
-        let arb = m.motion_back(g, &ar);
-        let bias = cross_motion(g, &vr, &s_qd);
-        let a1 = add_spatial(g, &arb, &s_qrdd);
-        ar = add_spatial(g, &a1, &bias);
-        let p = &params.links[k];
-        let vh: Spatial = (scale3(g, half, &v.0), scale3(g, half, &v.1));
-        let vhxvr = cross_motion(g, &vh, &vr);
-        let a2 = add_spatial(g, &ar, &vhxvr);
-        let ia = inertia_motion(g, p, &a2);
-        let ivr = inertia_motion(g, p, &vr);
-        let ivh = inertia_motion(g, p, &vh);
-        let t1 = cross_force(g, &vh, &ivr);
-        let t3 = cross_force(g, &vr, &ivh);
-        let sum13 = add_spatial(g, &t1, &t3);
-        forces.push(add_spatial(g, &ia, &sum13));
-    }
-    forces
 }
 
 /// The unit axis of every joint carried down the chain: `axes[i][k − i]` is joint `i`'s `S_i` expressed in frame
@@ -712,7 +648,7 @@ pub fn coriolis_matrix(g: &mut Graph, motions: &[JointMotion], params: &LinkPara
     for j in 0..n {
         let mut unit = zeros.clone();
         unit[j] = g.one();
-        let wrenches = slotine_li_link_wrenches(g, motions, params, qd, &unit, &zeros, None);
+        let wrenches = link_wrenches(g, motions, params, qd, &unit, &zeros, None);
         let mut acc = wrenches[n - 1];
         for k in (j..n).rev() {
             if k + 1 < n {

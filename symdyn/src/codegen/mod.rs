@@ -202,7 +202,7 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     // is the derivative of the drive terms.
     let q_rd = inputs(&mut g, Input::Qrd, n);
     let q_rdd = inputs(&mut g, Input::Qrdd, n);
-    let wrenches = builders::slotine_li_link_wrenches(&mut g, &motions, &params, &q_d, &q_rd, &q_rdd, Some(gravity));
+    let wrenches = builders::link_wrenches(&mut g, &motions, &params, &q_d, &q_rd, &q_rdd, Some(gravity));
     let sl_drives = builders::drive_terms(&mut g, &params, &q_rd, &q_rdd, &q_rd);
     let axes = builders::transported_axes(&mut g, &motions);
     let mut regressor = vec![vec![g.zero(); b]; n];
@@ -226,6 +226,25 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
         }
     }
 
+    if std::env::var("OPS_DEBUG").is_ok() {
+        let mut ys = Vec::new();
+        for (k, parameter) in grouping.parameters.iter().enumerate() {
+            if let BaseColumnSource::JointFrame { link, .. } = parameter.source {
+                let w = wrenches[link];
+                let flat = [w.0[0], w.0[1], w.0[2], w.1[0], w.1[1], w.1[2]];
+                ys.extend(g.derivative(&flat, Input::Beta(k)));
+            }
+        }
+        let ax: Vec<Id> =
+            axes.iter().flatten().flat_map(|a| [a.0[0], a.0[1], a.0[2], a.1[0], a.1[1], a.1[2]]).collect();
+        eprintln!(
+            "DEBUG ys {:?} axes {:?} both {:?} reg {:?}",
+            g.count(&ys),
+            g.count(&ax),
+            g.count(&[ys.clone(), ax.clone()].concat()),
+            g.count(&regressor.concat())
+        );
+    }
     // Standard → base.
     let k = grouping.k_matrix(&model);
     let pi = inputs(&mut g, Input::Pi, p);
