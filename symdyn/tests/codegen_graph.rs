@@ -68,16 +68,50 @@ fn generated_functions_equal_the_symbolic_model_and_rnea() {
     }
 }
 
-/// The operation counts of the generated functions (deterministic): printed for every built-in robot, and the PUMA
-/// 560's held to the targets reached, so that a change of the builders that costs operations fails here.
+/// The operation counts of the generated functions (deterministic, counted as `symdyn gen --stats` does): printed
+/// for every built-in robot, and those of the PUMA 560 and the Panda held to what the customized recursions reach,
+/// so that a change of the builders that costs operations fails here. Before them (spatial Slotine–Li columns, the
+/// regressor as derivatives through the backward recursion), the PUMA 560 took 598 / 340 / 78 / 2883 / 1527 / 1094.
 #[test]
 fn operation_counts() {
     use symdyn::codegen::{CodegenOptions, generate};
+    // (robot, function, at most).
+    let bounds = [
+        ("puma560", "inverse_dynamics", 541),
+        ("puma560", "mass_matrix", 331),
+        ("puma560", "gravity_torques", 78),
+        ("puma560", "coriolis_matrix", 1454),
+        ("puma560", "slotine_li_regressor", 792),
+        ("puma560", "forward_dynamics", 1033),
+        ("panda", "inverse_dynamics", 657),
+        ("panda", "mass_matrix", 454),
+        ("panda", "gravity_torques", 105),
+        ("panda", "coriolis_matrix", 2690),
+        ("panda", "slotine_li_regressor", 1343),
+        ("panda", "forward_dynamics", 1368),
+    ];
     for d in robots::ALL {
         let (robot, _) = Robot::load(d.name, None, None).unwrap();
         let stats = generate(&robot, &CodegenOptions::default()).unwrap().stats;
         let row: Vec<String> =
             stats.functions.iter().map(|(f, c)| format!("{f} {}+{}={}", c.add, c.mul, c.total)).collect();
         println!("{}: {}", d.name, row.join(", "));
+        for &(_, function, most) in bounds.iter().filter(|b| b.0 == d.name) {
+            let got = stats.functions.get(function).map(|c| c.total);
+            assert!(
+                got.is_some_and(|t| t <= most),
+                "{}: {function} takes {got:?} operations, want at most {most}",
+                d.name
+            );
+        }
     }
+    // The relation the Coriolis matrix is measured by: a few inverse dynamics.
+    let (robot, _) = Robot::load("puma560", None, None).unwrap();
+    let stats = generate(&robot, &CodegenOptions::default()).unwrap().stats;
+    let (c, id) = (stats.functions["coriolis_matrix"].total, stats.functions["inverse_dynamics"].total);
+    assert!(
+        c <= 3 * id,
+        "puma560: the Coriolis matrix takes {c} operations, {:.2} inverse dynamics",
+        c as f64 / id as f64
+    );
 }

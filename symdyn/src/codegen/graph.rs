@@ -457,6 +457,9 @@ impl Graph {
     pub fn factor(&mut self, outputs: &[Id]) -> Vec<Id> {
         let uses = self.uses(outputs);
         let mut memo: HashMap<Id, Id> = HashMap::new();
+        // The rebuilt products of single-use products, with their rebuilt factors (a product that two old nodes
+        // rebuild to is shared, and is not split).
+        let mut split: HashMap<Id, Option<(Id, Id)>> = HashMap::new();
         for id in self.schedule(outputs) {
             let new = match self.node(id) {
                 Node::Add(..) | Node::Sub(..) => {
@@ -466,17 +469,20 @@ impl Graph {
                     let items: Vec<Term> = terms
                         .into_iter()
                         .map(|(positive, t)| {
-                            let factors = match self.node(t) {
-                                Node::Mul(a, b) if uses.get(&t) == Some(&1) => Some((memo[&a], memo[&b])),
-                                _ => None,
-                            };
-                            Term { positive, node: memo[&t], factors }
+                            let node = memo[&t];
+                            Term { positive, node, factors: split.get(&node).copied().flatten() }
                         })
                         .collect();
-                    self.factored_sum(items)
+                    self.factored_sum(items, &split)
                 }
                 Node::Const(_) | Node::Input(_) => id,
-                Node::Mul(a, b) => self.mul(memo[&a], memo[&b]),
+                Node::Mul(a, b) => {
+                    let (x, y) = (memo[&a], memo[&b]);
+                    let p = self.mul(x, y);
+                    let single = uses.get(&id) == Some(&1) && matches!(self.node(p), Node::Mul(..));
+                    split.entry(p).and_modify(|e| *e = None).or_insert(if single { Some((x, y)) } else { None });
+                    p
+                }
                 Node::Div(a, b) => self.div(memo[&a], memo[&b]),
                 Node::Neg(a) => self.neg(memo[&a]),
                 Node::Sin(a) => self.sin(memo[&a]),
@@ -508,7 +514,7 @@ impl Graph {
     }
 
     /// `Σ ± terms`, grouping the products by their most frequent factor.
-    fn factored_sum(&mut self, mut items: Vec<Term>) -> Id {
+    fn factored_sum(&mut self, mut items: Vec<Term>, split: &HashMap<Id, Option<(Id, Id)>>) -> Id {
         let mut parts: Vec<(bool, Id)> = Vec::new();
         loop {
             // The factor shared by the most single-use products (ties: the smallest id, so the result is
@@ -532,10 +538,10 @@ impl Graph {
                 .map(|t| {
                     let (a, b) = t.factors.unwrap_or((factor, t.node));
                     let other = if a == factor { b } else { a };
-                    Term { positive: t.positive, node: other, factors: None }
+                    Term { positive: t.positive, node: other, factors: split.get(&other).copied().flatten() }
                 })
                 .collect();
-            let s = self.factored_sum(inner);
+            let s = self.factored_sum(inner, split);
             parts.push((true, self.mul(factor, s)));
         }
         parts.extend(items.into_iter().map(|t| (t.positive, t.node)));

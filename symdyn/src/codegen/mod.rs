@@ -226,25 +226,6 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
         }
     }
 
-    if std::env::var("OPS_DEBUG").is_ok() {
-        let mut ys = Vec::new();
-        for (k, parameter) in grouping.parameters.iter().enumerate() {
-            if let BaseColumnSource::JointFrame { link, .. } = parameter.source {
-                let w = wrenches[link];
-                let flat = [w.0[0], w.0[1], w.0[2], w.1[0], w.1[1], w.1[2]];
-                ys.extend(g.derivative(&flat, Input::Beta(k)));
-            }
-        }
-        let ax: Vec<Id> =
-            axes.iter().flatten().flat_map(|a| [a.0[0], a.0[1], a.0[2], a.1[0], a.1[1], a.1[2]]).collect();
-        eprintln!(
-            "DEBUG ys {:?} axes {:?} both {:?} reg {:?}",
-            g.count(&ys),
-            g.count(&ax),
-            g.count(&[ys.clone(), ax.clone()].concat()),
-            g.count(&regressor.concat())
-        );
-    }
     // Standard → base.
     let k = grouping.k_matrix(&model);
     let pi = inputs(&mut g, Input::Pi, p);
