@@ -94,9 +94,9 @@ impl Emps {
         r[1] = beta[1] * qd[0];
         r[2] = Self::sign(qd[0]);
         r[2] = beta[2] * r[2];
-        r[1] = r[1] + r[2];
-        r[1] = beta[3] + r[1];
-        r[0] = r[0] + r[1];
+        r[0] = beta[3] + r[0];
+        r[0] = r[1] + r[0];
+        r[0] = r[2] + r[0];
         [r[0]]
     }
     /// The base regressor `Y_b(q, q̇, q̇_r, q̈_r)`: `Y_b β = H q̈_r + C(q, q̇) q̇_r + D + drive terms(q̇_r, q̈_r)`.
@@ -128,15 +128,15 @@ impl Emps {
         tau: &[f64; 1],
         beta: &[f64; 4],
     ) -> [f64; 1] {
-        let mut r = [0.0_f64; 2];
+        let mut r = [0.0_f64; 4];
         r[0] = beta[1] * qd[0];
         r[1] = Self::sign(qd[0]);
         r[1] = beta[2] * r[1];
-        r[0] = r[0] + r[1];
-        r[0] = beta[3] + r[0];
-        r[0] = tau[0] - r[0];
-        r[1] = 1.0 / beta[0];
-        r[0] = r[0] * r[1];
+        r[2] = 1.0 / beta[0];
+        r[3] = tau[0] - beta[3];
+        r[0] = r[3] - r[0];
+        r[0] = r[0] - r[1];
+        r[0] = r[2] * r[0];
         [r[0]]
     }
     /// `sign(x)` with `sign(0) = 0` (the Coulomb friction's velocity dependence).

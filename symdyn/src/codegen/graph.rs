@@ -614,4 +614,28 @@ mod tests {
         });
         assert_eq!(v, vec![14.0]);
     }
+
+    #[test]
+    fn factoring_takes_out_common_factors_and_keeps_shared_products() {
+        let mut g = Graph::new();
+        let [a, b, c, d] = [0, 1, 2, 3].map(|i| g.input(Input::Q(i)));
+        let (ab, ac, ad) = (g.mul(a, b), g.mul(a, c), g.mul(a, d));
+        // a·b + a·c − a·d: three products become one.
+        let s = g.add(ab, ac);
+        let s = g.sub(s, ad);
+        let value = |g: &Graph, x: Id| {
+            g.eval(&[x], &|i| match i {
+                Input::Q(k) => [1.5, -2.0, 0.25, 3.0][k],
+                _ => 0.0,
+            })[0]
+        };
+        let f = g.factor(&[s])[0];
+        assert_eq!(g.count(&[s]), OpCount { add: 2, mul: 3, total: 5 });
+        assert_eq!(g.count(&[f]), OpCount { add: 2, mul: 1, total: 3 });
+        assert!((value(&g, f) - value(&g, s)).abs() < 1e-15, "{} vs {}", value(&g, f), value(&g, s));
+        // A product another output also uses is kept whole: factoring would compute it twice.
+        let t = g.add(ab, ac);
+        let both = g.factor(&[t, ab]);
+        assert_eq!(g.count(&both), g.count(&[t, ab]));
+    }
 }

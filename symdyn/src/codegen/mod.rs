@@ -1,26 +1,30 @@
 //! Code generation: the base-parameter model of a robot as nonrecursive, allocation-free Rust.
 //!
 //! [`generate`] derives the model, its closed-form base parameters and the joint-frame chain, builds every function
-//! in one hash-consed expression graph ([`graph`]) — Newton–Euler for the inverse dynamics and gravity, composite
-//! rigid bodies for the inertia matrix, one Slotine–Li recursion per column for the Coriolis matrix (`q̇_r = e_j`),
-//! the grouping's base regressor, the standard → base map, an unrolled LDLᵀ for the forward dynamics — and emits
-//! them on fixed-size arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once
-//! per call, common subexpressions are shared across all outputs of a function, and the operation counts are
-//! reported. The graph builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the
-//! surface.
+//! in one hash-consed expression graph ([`graph`]) — a Newton–Euler recursion customized after Khalil & Kleinfinger
+//! for the inverse dynamics and gravity, composite rigid bodies for the inertia matrix, the same recursion in its
+//! Slotine–Li form for the Coriolis matrix (one column per `q̇_r = e_j`) and the base regressor (each link's wrench
+//! regressor projected on the transported joint axes), the standard → base map, an unrolled LDLᵀ for the forward
+//! dynamics — takes common factors out of each function's sums ([`Graph::factor`]) and emits them on fixed-size
+//! arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once per call, common
+//! subexpressions are shared across all outputs of a function, and the operation counts are reported. The graph
+//! builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the surface.
 //!
 //! The `symdyn gen` command and the `robot_model!` macro both call [`generate`], so their outputs are the same.
 //!
 //! # Operation counts, and where they can still fall
-//! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 598, mass matrix 340, gravity 78,
-//! Coriolis matrix 2883, base regressor 1527, forward dynamics 1094 (`symdyn gen puma560 --stats`). Against the
-//! published SymPyBotics counts (966 / 778 / 205 / 6453 / 1303) the first three and the Coriolis matrix are below
-//! 0.62×; the regressor is not. Ideas not yet taken: the Coriolis matrix as `n` passes of the Slotine–Li recursion
-//! recomputes the transported unit axes and `I v_r` per pass — a composite (CRBA-like) form of the Christoffel
-//! recursion, or scaling `a_r` by 2 so the `½` folds into `q̇`, would share them; the regressor propagates every
-//! column through the backward recursion separately — projecting each link's wrench regressor once per (joint, link)
-//! pair would share the transport; a factoring pass over the graph (`a·b + a·c → a·(b + c)` for single-use
-//! products) would help every function.
+//! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 541, mass matrix 331, gravity 78,
+//! Coriolis matrix 1454, base regressor 792, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds them).
+//! The 7-DOF Panda: 657 / 454 / 105 / 2690 / 1343 / 1368. Against the published SymPyBotics counts for the PUMA
+//! (966 / 778 / 205 / 6453 / 1303) every function is below 0.61×. What brought them there: the products `ω_a ω_r,b`
+//! formed once per link and shared by `U = Φ̂ + ½ (ω̂ ω̂_r + ω̂_r ω̂)` (the next origin's acceleration `U p`, the
+//! first-moment force `U MS`) and by the Euler moment written out entry by entry; the linear reference velocity
+//! eliminated from the Slotine–Li recursion; the regressor's per-link wrench regressors projected once per
+//! (joint, link) pair on the transported axes instead of carried through the backward recursion column by column.
+//! Ideas not yet taken: the Coriolis matrix (2.7 inverse dynamics) still runs one reference recursion per column —
+//! a composite (CRBA-like) Christoffel recursion sharing `B^C` across columns (Echeandia & Wensing 2021), or the
+//! lower triangle from `Ḣ − Cᵀ`, would cut it; the inverse dynamics could use `sin² + cos² = 1` where a rotated
+//! vector's length is known (the second link's `ω`), which a graph without trigonometric rules cannot see.
 
 pub(crate) mod builders;
 pub(crate) mod emit;
