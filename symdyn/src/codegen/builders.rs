@@ -204,52 +204,60 @@ pub struct JointSignals {
     pub qdd: Vec<Id>,
 }
 
-/// The products of a link's angular velocities that its Newton–Euler terms share. For the velocity `ω` and the
-/// reference velocity `ω_r` (the same for the plain recursion) and the reference angular acceleration `Φ`:
-/// `P_aa = ω_a ω_r,a`, `P_ab = ½ (ω_a ω_r,b + ω_b ω_r,a)` (`ω_a ω_b` when `ω_r = ω`), and
-/// `U = Φ̂ + ½ (ω̂ ω̂_r + ω̂_r ω̂)`, whose off-diagonal entries are `P_ab ± Φ_c` and whose diagonal is
-/// `−(P_bb + P_cc)`. Formed once, they serve the acceleration of the next origin (`U p`), the first-moment force
-/// (`U MS`) and the Euler moment.
+/// The products of a link's angular velocities that its Newton–Euler terms share, for the velocity `ω`, the
+/// reference velocity `ω_r` and the reference angular acceleration `ω̇_r` (`ω` and `ω̇` for the plain recursion):
+/// `U = ω̇̂_r + ω̂ ω̂_r` (`U x = ω̇_r × x + ω × (ω_r × x)`), whose entries are `ω_r,a ω_b ± ω̇_r,c` off the diagonal and
+/// `−(P_bb + P_cc)` on it, with `P_aa = ω_a ω_r,a`; the symmetric products `P_ab = ½ (U_ab + U_ba)` and
+/// `Φ = ω̇_r + ½ ω × ω_r` (`Φ_x = ½ (U₂₁ − U₁₂)`, cyclically). When `ω_r = ω`, `U` is `ω̇̂ + ω̂ω̂`, `P_ab = ω_a ω_b`
+/// and `Φ = ω̇`, formed without the halves. Formed once per link, they serve the acceleration of the next origin
+/// (`U p`), the first-moment force (`U MS`) and the Euler moment.
 struct Rates {
     u: M3,
     sq: V3,
     xy: Id,
     xz: Id,
     yz: Id,
+    phi: V3,
 }
 
-fn rates(g: &mut Graph, w: &V3, wr: &V3, wd: &V3) -> Rates {
-    let sq: [Id; 3] = std::array::from_fn(|a| g.mul(w[a], wr[a]));
-    let (xy, xz, yz) = if w == wr {
-        (g.mul(w[0], w[1]), g.mul(w[0], w[2]), g.mul(w[1], w[2]))
-    } else {
-        let half = g.constant(0.5);
-        let wh = scale3(g, half, w);
-        let sym = |g: &mut Graph, a: usize, b: usize| {
-            let x = g.mul(wh[a], wr[b]);
-            let y = g.mul(wh[b], wr[a]);
-            g.add(x, y)
-        };
-        (sym(g, 0, 1), sym(g, 0, 2), sym(g, 1, 2))
-    };
-    let d0 = {
-        let s = g.add(sq[1], sq[2]);
-        g.neg(s)
-    };
-    let d1 = {
-        let s = g.add(sq[0], sq[2]);
-        g.neg(s)
-    };
-    let d2 = {
-        let s = g.add(sq[0], sq[1]);
+fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
+    // prod[a][b] = ω_r,a ω_b (symmetric when ω_r = ω, and then shared by hash-consing).
+    let prod: [[Id; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| g.mul(wr[a], w[b])));
+    let sq = [prod[0][0], prod[1][1], prod[2][2]];
+    let diag = |g: &mut Graph, b: usize, c: usize| {
+        let s = g.add(sq[b], sq[c]);
         g.neg(s)
     };
     let u = [
-        [d0, g.sub(xy, wd[2]), g.add(xz, wd[1])],
-        [g.add(xy, wd[2]), d1, g.sub(yz, wd[0])],
-        [g.sub(xz, wd[1]), g.add(yz, wd[0]), d2],
+        [diag(g, 1, 2), g.sub(prod[0][1], wrd[2]), g.add(prod[0][2], wrd[1])],
+        [g.add(prod[1][0], wrd[2]), diag(g, 0, 2), g.sub(prod[1][2], wrd[0])],
+        [g.sub(prod[2][0], wrd[1]), g.add(prod[2][1], wrd[0]), diag(g, 0, 1)],
     ];
-    Rates { u, sq, xy, xz, yz }
+    if w == wr {
+        return Rates { u, sq, xy: prod[0][1], xz: prod[0][2], yz: prod[1][2], phi: *wrd };
+    }
+    // From the entries of U, or from the products where one of them is zero (the ±ω̇_r,c would only cancel).
+    let half = g.constant(0.5);
+    let sym = |g: &mut Graph, a: usize, b: usize| {
+        let s = if g.is_zero(prod[a][b]) || g.is_zero(prod[b][a]) {
+            g.add(prod[a][b], prod[b][a])
+        } else {
+            g.add(u[a][b], u[b][a])
+        };
+        g.mul(half, s)
+    };
+    // Φ_a = ½ (U_cb − U_bc) = ω̇_r,a + ½ (ω_r,c ω_b − ω_r,b ω_c) for (a, b, c) cyclic.
+    let spin = |g: &mut Graph, a: usize, b: usize, c: usize| {
+        if g.is_zero(prod[c][b]) && g.is_zero(prod[b][c]) {
+            wrd[a]
+        } else {
+            let d = g.sub(u[c][b], u[b][c]);
+            g.mul(half, d)
+        }
+    };
+    let (xy, xz, yz) = (sym(g, 0, 1), sym(g, 0, 2), sym(g, 1, 2));
+    let phi = [spin(g, 0, 1, 2), spin(g, 1, 2, 0), spin(g, 2, 0, 1)];
+    Rates { u, sq, xy, xz, yz, phi }
 }
 
 /// The Euler moment `J Φ + ½ (ω × J ω_r + ω_r × J ω)` (`J ω̇ + ω × J ω` when `ω_r = ω`) of the inertia `J`
@@ -345,7 +353,6 @@ pub fn link_wrenches(
         Some(gv) => const3(g, [-gv[0], -gv[1], -gv[2]]),
         None => zero3(g),
     };
-    let half = g.constant(0.5);
     let mut wrenches = Vec::with_capacity(n);
     for (j, m) in motions.iter().enumerate() {
         // Acceleration of the new origin, in the previous frame, then in this one.
@@ -383,14 +390,8 @@ pub fn link_wrenches(
             }
         };
         // Φ = ω̇_r + ½ ω × ω_r (ω̇ when ω_r = ω: the cross product folds to zero).
-        let phi = if w_j == wr_j {
-            wrd_j
-        } else {
-            let wh = scale3(g, half, &w_j);
-            let c = cross(g, &wh, &wr_j);
-            add3(g, &wrd_j, &c)
-        };
-        let r = rates(g, &w_j, &wr_j, &phi);
+        let r = rates(g, &w_j, &wr_j, &wrd_j);
+        let phi = r.phi;
         let p = &params.links[j];
         let ms = [p[6], p[7], p[8]];
         let ma = scale3(g, p[9], &a_j);
