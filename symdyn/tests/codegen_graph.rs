@@ -80,14 +80,14 @@ fn operation_counts() {
         ("puma560", "inverse_dynamics", 541),
         ("puma560", "mass_matrix", 331),
         ("puma560", "gravity_torques", 78),
-        ("puma560", "coriolis_matrix", 1454),
-        ("puma560", "slotine_li_regressor", 792),
+        ("puma560", "coriolis_matrix", 1431),
+        ("puma560", "slotine_li_regressor", 781),
         ("puma560", "forward_dynamics", 1033),
         ("panda", "inverse_dynamics", 657),
         ("panda", "mass_matrix", 454),
         ("panda", "gravity_torques", 105),
-        ("panda", "coriolis_matrix", 2690),
-        ("panda", "slotine_li_regressor", 1343),
+        ("panda", "coriolis_matrix", 2675),
+        ("panda", "slotine_li_regressor", 1334),
         ("panda", "forward_dynamics", 1368),
     ];
     for d in robots::ALL {

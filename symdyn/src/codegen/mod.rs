@@ -14,17 +14,19 @@
 //!
 //! # Operation counts, and where they can still fall
 //! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 541, mass matrix 331, gravity 78,
-//! Coriolis matrix 1454, base regressor 792, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds them).
-//! The 7-DOF Panda: 657 / 454 / 105 / 2690 / 1343 / 1368. Against the published SymPyBotics counts for the PUMA
-//! (966 / 778 / 205 / 6453 / 1303) every function is below 0.61×. What brought them there: the products `ω_a ω_r,b`
-//! formed once per link and shared by `U = Φ̂ + ½ (ω̂ ω̂_r + ω̂_r ω̂)` (the next origin's acceleration `U p`, the
+//! Coriolis matrix 1431, base regressor 781, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds them).
+//! The 7-DOF Panda: 657 / 454 / 105 / 2675 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
+//! (966 / 778 / 205 / 6453 / 1303) every function is below 0.6×. What brought them there: the products `ω_r,a ω_b`
+//! formed once per link and shared by `U = ω̇̂_r + ω̂ ω̂_r` (the next origin's acceleration `U p`, the
 //! first-moment force `U MS`) and by the Euler moment written out entry by entry; the linear reference velocity
 //! eliminated from the Slotine–Li recursion; the regressor's per-link wrench regressors projected once per
 //! (joint, link) pair on the transported axes instead of carried through the backward recursion column by column.
-//! Ideas not yet taken: the Coriolis matrix (2.7 inverse dynamics) still runs one reference recursion per column —
-//! a composite (CRBA-like) Christoffel recursion sharing `B^C` across columns (Echeandia & Wensing 2021), or the
-//! lower triangle from `Ḣ − Cᵀ`, would cut it; the inverse dynamics could use `sin² + cos² = 1` where a rotated
-//! vector's length is known (the second link's `ω`), which a graph without trigonometric rules cannot see.
+//! Ideas not yet taken: the Coriolis matrix (2.6 inverse dynamics) still runs one reference recursion per column
+//! (its rows below the diagonal come free with the backward recursion, the rows above from the transported axes) —
+//! a composite (CRBA-like) Christoffel recursion that shares the composite `B` across columns (Echeandia & Wensing
+//! 2021) would cut the per-(column, link) wrenches; the inverse dynamics could use trigonometric identities the
+//! graph cannot see: `sin² + cos² = 1` where a rotated vector's length is known (the second link's `ω`), and
+//! `sin(q₂ + q₃)` (not counted) for what crosses two parallel joints unchanged.
 
 pub(crate) mod builders;
 pub(crate) mod emit;
