@@ -196,14 +196,6 @@ pub fn base_link_parameters(g: &mut Graph, grouping: &Grouping, layout: &Paramet
     LinkParameters { links, drives }
 }
 
-fn inertia_times(g: &mut Graph, p: &[Id; 10], w: &V3) -> V3 {
-    let i = [[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]];
-    std::array::from_fn(|r| {
-        let t: Vec<Id> = (0..3).map(|k| g.mul(i[r][k], w[k])).collect();
-        g.sum(&t)
-    })
-}
-
 /// Joint-space inputs of a recursion: each entry a node (an input or a constant zero).
 pub struct JointSignals {
     /// Velocities.
@@ -212,8 +204,100 @@ pub struct JointSignals {
     pub qdd: Vec<Id>,
 }
 
-/// The Newton–Euler recursion: joint forces of the rigid bodies for velocities `qd`, accelerations `qdd` and gravity
-/// `gravity` (base frame; `None` for none). Drive terms are not included.
+/// The products of a link's angular velocities that its Newton–Euler terms share, for the velocity `ω`, the
+/// reference velocity `ω_r` and the reference angular acceleration `ω̇_r` (`ω` and `ω̇` for the plain recursion):
+/// `U = ω̇̂_r + ω̂ ω̂_r` (`U x = ω̇_r × x + ω × (ω_r × x)`), whose entries are `ω_r,a ω_b ± ω̇_r,c` off the diagonal and
+/// `−(P_bb + P_cc)` on it, with `P_aa = ω_a ω_r,a`; the symmetric products `P_ab = ½ (U_ab + U_ba)` and
+/// `Φ = ω̇_r + ½ ω × ω_r` (`Φ_x = ½ (U₂₁ − U₁₂)`, cyclically). When `ω_r = ω`, `U` is `ω̇̂ + ω̂ω̂`, `P_ab = ω_a ω_b`
+/// and `Φ = ω̇`, formed without the halves. Formed once per link, they serve the acceleration of the next origin
+/// (`U p`), the first-moment force (`U MS`) and the Euler moment.
+struct Rates {
+    u: M3,
+    sq: V3,
+    xy: Id,
+    xz: Id,
+    yz: Id,
+    phi: V3,
+}
+
+fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
+    // prod[a][b] = ω_r,a ω_b (symmetric when ω_r = ω, and then shared by hash-consing).
+    let prod: [[Id; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| g.mul(wr[a], w[b])));
+    let sq = [prod[0][0], prod[1][1], prod[2][2]];
+    let diag = |g: &mut Graph, b: usize, c: usize| {
+        let s = g.add(sq[b], sq[c]);
+        g.neg(s)
+    };
+    let u = [
+        [diag(g, 1, 2), g.sub(prod[0][1], wrd[2]), g.add(prod[0][2], wrd[1])],
+        [g.add(prod[1][0], wrd[2]), diag(g, 0, 2), g.sub(prod[1][2], wrd[0])],
+        [g.sub(prod[2][0], wrd[1]), g.add(prod[2][1], wrd[0]), diag(g, 0, 1)],
+    ];
+    if w == wr {
+        return Rates { u, sq, xy: prod[0][1], xz: prod[0][2], yz: prod[1][2], phi: *wrd };
+    }
+    // From the entries of U, or from the products where one of them is zero (the ±ω̇_r,c would only cancel).
+    let half = g.constant(0.5);
+    let sym = |g: &mut Graph, a: usize, b: usize| {
+        let s = if g.is_zero(prod[a][b]) || g.is_zero(prod[b][a]) {
+            g.add(prod[a][b], prod[b][a])
+        } else {
+            g.add(u[a][b], u[b][a])
+        };
+        g.mul(half, s)
+    };
+    // Φ_a = ½ (U_cb − U_bc) = ω̇_r,a + ½ (ω_r,c ω_b − ω_r,b ω_c) for (a, b, c) cyclic.
+    let spin = |g: &mut Graph, a: usize, b: usize, c: usize| {
+        if g.is_zero(prod[c][b]) && g.is_zero(prod[b][c]) {
+            wrd[a]
+        } else {
+            let d = g.sub(u[c][b], u[b][c]);
+            g.mul(half, d)
+        }
+    };
+    let (xy, xz, yz) = (sym(g, 0, 1), sym(g, 0, 2), sym(g, 1, 2));
+    let phi = [spin(g, 0, 1, 2), spin(g, 1, 2, 0), spin(g, 2, 0, 1)];
+    Rates { u, sq, xy, xz, yz, phi }
+}
+
+/// The Euler moment `J Φ + ½ (ω × J ω_r + ω_r × J ω)` (`J ω̇ + ω × J ω` when `ω_r = ω`) of the inertia `J`
+/// (`p[0..6]`) from the shared products of [`Rates`]: written out, its `x` component is
+/// `XX Φ_x − XY U₂₀ + XZ U₁₀ + YZ (P_yy − P_zz) + (ZZ − YY) P_yz`, and cyclically, so that each inertia entry
+/// multiplies one shared quantity.
+fn euler_moment(g: &mut Graph, p: &[Id; 10], r: &Rates, wd: &V3) -> V3 {
+    let [xx, xy, xz, yy, yz, zz] = [p[0], p[1], p[2], p[3], p[4], p[5]];
+    let u = &r.u;
+    let term = |g: &mut Graph, plus: &[(Id, Id)], minus: &[(Id, Id)]| {
+        let mut acc = g.zero();
+        for &(a, b) in plus {
+            let t = g.mul(a, b);
+            acc = g.add(acc, t);
+        }
+        for &(a, b) in minus {
+            let t = g.mul(a, b);
+            acc = g.sub(acc, t);
+        }
+        acc
+    };
+    let dyz = g.sub(r.sq[1], r.sq[2]);
+    let dzx = g.sub(r.sq[2], r.sq[0]);
+    let dxy = g.sub(r.sq[0], r.sq[1]);
+    let zz_yy = g.sub(zz, yy);
+    let xx_zz = g.sub(xx, zz);
+    let yy_xx = g.sub(yy, xx);
+    let x = term(g, &[(xx, wd[0]), (xz, u[1][0]), (yz, dyz), (zz_yy, r.yz)], &[(xy, u[2][0])]);
+    let y = term(g, &[(xy, u[2][1]), (yy, wd[1]), (xz, dzx), (xx_zz, r.xz)], &[(yz, u[0][1])]);
+    let z = term(g, &[(yz, u[0][2]), (zz, wd[2]), (xy, dxy), (yy_xx, r.xy)], &[(xz, u[1][2])]);
+    [x, y, z]
+}
+
+fn mat_vec(g: &mut Graph, m: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|r| g.dot(&m[r], v))
+}
+
+/// The Newton–Euler recursion in the customized form of Khalil & Kleinfinger: joint forces of the rigid bodies for
+/// velocities `qd`, accelerations `qdd` and gravity `gravity` (base frame; `None` for none). Drive terms are not
+/// included. It is [`link_wrenches`] with `q̇_r = q̇`, summed by [`joint_forces`].
 pub fn newton_euler(
     g: &mut Graph,
     motions: &[JointMotion],
@@ -221,83 +305,109 @@ pub fn newton_euler(
     signals: &JointSignals,
     gravity: Option<[f64; 3]>,
 ) -> Vec<Id> {
+    let wrenches = link_wrenches(g, motions, params, &signals.qd, &signals.qd, &signals.qdd, gravity);
+    joint_forces(g, motions, wrenches)
+}
+
+/// The backward recursion: each link's wrench plus its child's carried into its frame, and each joint's component.
+pub fn joint_forces(g: &mut Graph, motions: &[JointMotion], mut wrenches: Vec<(V3, V3)>) -> Vec<Id> {
+    let n = motions.len();
+    let mut tau = vec![g.zero(); n];
+    for j in (0..n).rev() {
+        if j + 1 < n {
+            let moved = motions[j + 1].force_forward(g, &wrenches[j + 1]);
+            wrenches[j] = add_spatial(g, &wrenches[j], &moved);
+        }
+        tau[j] = joint_component(motions[j].kind, &wrenches[j]);
+    }
+    tau
+}
+
+/// The wrench (moment, force) of every link about its frame origin, in its own frame, in the Slotine–Li form of the
+/// Newton–Euler recursion (`q̇_r = q̇` gives the plain recursion), customized after Khalil & Kleinfinger.
+///
+/// Forward, for a revolute joint: `ω = Rᵀω₋ + q̇ z`, `ω_r = Rᵀω_r₋ + q̇_r z`, `ω̇_r = Rᵀω̇_r₋ + q̈_r z + Rᵀω_r₋ × q̇ z`,
+/// `Φ = ω̇_r + ½ ω × ω_r`, and the acceleration of the origin `V̇_r = Rᵀ(V̇_r₋ + U₋ p)` (`V̇_r = −g` at the base)
+/// with `U` of [`Rates`]; a prismatic joint adds `q̈_r z + ω_r × q̇ z + ω × q̇_r z` to `V̇_r` instead. The link's
+/// wrench is `F = M V̇_r + U MS`, `N = J Φ + ½ (ω × J ω_r + ω_r × J ω) + MS × V̇_r`.
+///
+/// Why this is the Christoffel-consistent Slotine–Li recursion: the spatial form `f = I (a_r + ½ v × v_r) +
+/// ½ v ×* I v_r + ½ v_r ×* I v` (Echeandia & Wensing, 2021, carried into link coordinates) splits into these
+/// moments and forces by the Jacobi identity, with `V̇_r = a_r,lin + ω × v_r,lin`; the linear reference velocity
+/// then drops out, and `V̇_r` obeys the recursion above because `ω̇_r × x + ω × (ω_r × x) = U x` (Jacobi again).
+pub fn link_wrenches(
+    g: &mut Graph,
+    motions: &[JointMotion],
+    params: &LinkParameters,
+    qd: &[Id],
+    qrd: &[Id],
+    qrdd: &[Id],
+    gravity: Option<[f64; 3]>,
+) -> Vec<(V3, V3)> {
     let n = motions.len();
     let mut w = zero3(g);
-    let mut wd = zero3(g);
+    let mut wr = zero3(g);
+    let mut wrd = zero3(g);
+    let mut u = [zero3(g); 3];
     let mut a = match gravity {
         Some(gv) => const3(g, [-gv[0], -gv[1], -gv[2]]),
         None => zero3(g),
     };
-    let mut forces = Vec::with_capacity(n);
-    let mut moments = Vec::with_capacity(n);
+    let mut wrenches = Vec::with_capacity(n);
     for (j, m) in motions.iter().enumerate() {
-        // Acceleration of the new origin, in the previous frame.
-        let wxp = cross(g, &w, &m.p);
-        let wwxp = cross(g, &w, &wxp);
-        let wdxp = cross(g, &wd, &m.p);
-        let ap = add3(g, &a, &wdxp);
-        let ap = add3(g, &ap, &wwxp);
-        let a_j = m.back(g, &ap);
+        // Acceleration of the new origin, in the previous frame, then in this one.
+        let up = mat_vec(g, &u, &m.p);
+        let ap = add3(g, &a, &up);
+        let a_prev = m.back(g, &ap);
         let w_prev = m.back(g, &w);
-        let wd_prev = m.back(g, &wd);
-        let z = g.zero();
-        let (qd, qdd) = (signals.qd[j], signals.qdd[j]);
-        let (w_j, wd_j, a_j) = match m.kind {
+        let wr_prev = if wr == w { w_prev } else { m.back(g, &wr) };
+        let wrd_prev = m.back(g, &wrd);
+        let (qd, qrd, qrdd) = (qd[j], qrd[j], qrdd[j]);
+        let (w_j, wr_j, wrd_j, a_j) = match m.kind {
             JointKind::Revolute => {
                 let w_j = [w_prev[0], w_prev[1], g.add(w_prev[2], qd)];
-                let c = cross(g, &w_prev, &[z, z, qd]);
-                let wd_j = add3(g, &wd_prev, &c);
-                let wd_j = [wd_j[0], wd_j[1], g.add(wd_j[2], qdd)];
-                (w_j, wd_j, a_j)
+                let wr_j = if wr == w && qrd == qd { w_j } else { [wr_prev[0], wr_prev[1], g.add(wr_prev[2], qrd)] };
+                // Rᵀω_r₋ × q̇ z = (ω_r,y q̇, −ω_r,x q̇, 0).
+                let cx = g.mul(wr_prev[1], qd);
+                let cy = g.mul(wr_prev[0], qd);
+                let wrd_j = [g.add(wrd_prev[0], cx), g.sub(wrd_prev[1], cy), g.add(wrd_prev[2], qrdd)];
+                (w_j, wr_j, wrd_j, a_prev)
             }
             JointKind::Prismatic => {
-                let two_qd = {
-                    let two = g.constant(2.0);
-                    g.mul(two, qd)
+                // ω_r × q̇ z + ω × q̇_r z + q̈_r z (2 ω × q̇ z + q̈ z when q̇_r = q̇).
+                let cx = {
+                    let x = g.mul(wr_prev[1], qd);
+                    let y = g.mul(w_prev[1], qrd);
+                    g.add(x, y)
                 };
-                let cor = cross(g, &w_prev, &[z, z, two_qd]);
-                let a_j = add3(g, &a_j, &cor);
-                let a_j = [a_j[0], a_j[1], g.add(a_j[2], qdd)];
-                (w_prev, wd_prev, a_j)
+                let cy = {
+                    let x = g.mul(wr_prev[0], qd);
+                    let y = g.mul(w_prev[0], qrd);
+                    g.add(x, y)
+                };
+                let a_j = [g.add(a_prev[0], cx), g.sub(a_prev[1], cy), g.add(a_prev[2], qrdd)];
+                (w_prev, wr_prev, wrd_prev, a_j)
             }
         };
+        // Φ = ω̇_r + ½ ω × ω_r (ω̇ when ω_r = ω: the cross product folds to zero).
+        let r = rates(g, &w_j, &wr_j, &wrd_j);
+        let phi = r.phi;
         let p = &params.links[j];
         let ms = [p[6], p[7], p[8]];
         let ma = scale3(g, p[9], &a_j);
-        let wdxms = cross(g, &wd_j, &ms);
-        let wxms = cross(g, &w_j, &ms);
-        let wwxms = cross(g, &w_j, &wxms);
-        let f = add3(g, &ma, &wdxms);
-        let f = add3(g, &f, &wwxms);
-        let iwd = inertia_times(g, p, &wd_j);
-        let iw = inertia_times(g, p, &w_j);
-        let wxiw = cross(g, &w_j, &iw);
+        let ums = mat_vec(g, &r.u, &ms);
+        let f = add3(g, &ma, &ums);
+        let euler = euler_moment(g, p, &r, &phi);
         let msxa = cross(g, &ms, &a_j);
-        let nn = add3(g, &iwd, &wxiw);
-        let nn = add3(g, &nn, &msxa);
-        forces.push(f);
-        moments.push(nn);
+        let nn = add3(g, &euler, &msxa);
+        wrenches.push((nn, f));
         w = w_j;
-        wd = wd_j;
+        wr = wr_j;
+        wrd = wrd_j;
         a = a_j;
+        u = r.u;
     }
-    let mut tau = vec![g.zero(); n];
-    for j in (0..n).rev() {
-        if j + 1 < n {
-            let m = &motions[j + 1];
-            let rf = m.forward(g, &forces[j + 1]);
-            let rn = m.forward(g, &moments[j + 1]);
-            let pxrf = cross(g, &m.p, &rf);
-            forces[j] = add3(g, &forces[j], &rf);
-            let s = add3(g, &moments[j], &rn);
-            moments[j] = add3(g, &s, &pxrf);
-        }
-        tau[j] = match motions[j].kind {
-            JointKind::Revolute => moments[j][2],
-            JointKind::Prismatic => forces[j][2],
-        };
-    }
-    tau
+    wrenches
 }
 
 /// `Ia q̈ + Fv q̇ + Fc sign(q̇) + Fo` of every joint (entries whose parameter is zero fold away).
@@ -465,32 +575,6 @@ pub fn ldlt_solve(g: &mut Graph, h: &[Vec<Id>], b: &[Id]) -> Vec<Id> {
 /// A spatial motion or force vector in link coordinates: angular (or moment) part, linear (or force) part.
 type Spatial = (V3, V3);
 
-/// `m₁ × m₂` for motion vectors.
-fn cross_motion(g: &mut Graph, a: &Spatial, b: &Spatial) -> Spatial {
-    let w = cross(g, &a.0, &b.0);
-    let t1 = cross(g, &a.0, &b.1);
-    let t2 = cross(g, &a.1, &b.0);
-    (w, add3(g, &t1, &t2))
-}
-
-/// `m ×* f` (motion vector acting on a force vector).
-fn cross_force(g: &mut Graph, m: &Spatial, f: &Spatial) -> Spatial {
-    let t1 = cross(g, &m.0, &f.0);
-    let t2 = cross(g, &m.1, &f.1);
-    (add3(g, &t1, &t2), cross(g, &m.0, &f.1))
-}
-
-/// `I m` for the spatial inertia about the link-frame origin: `(Ī ω + h × v, M v − h × ω)`.
-fn inertia_motion(g: &mut Graph, p: &[Id; 10], m: &Spatial) -> Spatial {
-    let h = [p[6], p[7], p[8]];
-    let iw = inertia_times(g, p, &m.0);
-    let hxv = cross(g, &h, &m.1);
-    let mv = scale3(g, p[9], &m.1);
-    let hxw = cross(g, &h, &m.0);
-    let lin = [g.sub(mv[0], hxw[0]), g.sub(mv[1], hxw[1]), g.sub(mv[2], hxw[2])];
-    (add3(g, &iw, &hxv), lin)
-}
-
 fn add_spatial(g: &mut Graph, a: &Spatial, b: &Spatial) -> Spatial {
     (add3(g, &a.0, &b.0), add3(g, &a.1, &b.1))
 }
@@ -519,76 +603,64 @@ impl JointMotion {
     }
 }
 
-/// The Slotine–Li form of the Newton–Euler recursion: `H q̈_r + C(q, q̇) q̇_r + D` with the Christoffel-consistent
-/// `C` (no drive terms). With spatial velocities `v_k` (from `q̇`) and `v_r,k` (from `q̇_r`) in link coordinates,
-/// `a_r,k = X a_r,p + S q̈_r + v_r,k × S q̇_k` (the link-frame derivative of `J q̇_r` along the motion), and the body
-/// force `f_k = I a_r,k + ½ [v ×* I v_r + I (v × v_r) + v_r ×* I v]`.
-///
-/// Why: in ground coordinates the Christoffel matrix is `Σ J̃ᵀ (Ĩ J̃̇ + B̃(ṽ) J̃)` with
-/// `B(v) = ½ [(v×*) I − I (v×) + (I v)×̄*]` (Echeandia & Wensing, 2021); carried into link coordinates,
-/// `J̃̇ = X (J̇ + v × J)`, which adds `I (v × v_r)` to the `−½ I (v × v_r)` of `B`. With `q̇_r = q̇` it is the usual
-/// recursion.
-pub fn slotine_li_newton_euler(
-    g: &mut Graph,
-    motions: &[JointMotion],
-    params: &LinkParameters,
-    qd: &[Id],
-    qrd: &[Id],
-    qrdd: &[Id],
-    gravity: Option<[f64; 3]>,
-) -> Vec<Id> {
+/// The component of a wrench of a joint's own frame that is that joint's force: the moment about `z` (revolute)
+/// or the force along `z` (prismatic).
+fn joint_component(kind: JointKind, f: &Spatial) -> Id {
+    match kind {
+        JointKind::Revolute => f.0[2],
+        JointKind::Prismatic => f.1[2],
+    }
+}
+
+/// The unit axis of every joint carried down the chain: `axes[i][k − i]` is joint `i`'s `S_i` expressed in frame
+/// `k ≥ i` (the velocity of link `k` for `q̇ = e_i`). A wrench `f` of frame `k` contributes `axes[i][k − i] · f` to
+/// joint `i`'s force, without carrying `f` itself up the chain.
+pub fn transported_axes(g: &mut Graph, motions: &[JointMotion]) -> Vec<Vec<(V3, V3)>> {
     let n = motions.len();
-    let mut v: Spatial = (zero3(g), zero3(g));
-    let mut vr: Spatial = (zero3(g), zero3(g));
-    let mut ar: Spatial = match gravity {
-        Some(gv) => (zero3(g), const3(g, [-gv[0], -gv[1], -gv[2]])),
-        None => (zero3(g), zero3(g)),
-    };
-    let half = g.constant(0.5);
-    let mut forces: Vec<Spatial> = Vec::with_capacity(n);
-    for (k, m) in motions.iter().enumerate() {
-        let s_qd = m.axis_motion(g, qd[k]);
-        let s_qrd = m.axis_motion(g, qrd[k]);
-        let s_qrdd = m.axis_motion(g, qrdd[k]);
-        let vb = m.motion_back(g, &v);
-        v = add_spatial(g, &vb, &s_qd);
-        let vrb = m.motion_back(g, &vr);
-        vr = add_spatial(g, &vrb, &s_qrd);
-        let arb = m.motion_back(g, &ar);
-        let bias = cross_motion(g, &vr, &s_qd);
-        let a1 = add_spatial(g, &arb, &s_qrdd);
-        ar = add_spatial(g, &a1, &bias);
-        let p = &params.links[k];
-        let ia = inertia_motion(g, p, &ar);
-        let ivr = inertia_motion(g, p, &vr);
-        let iv = inertia_motion(g, p, &v);
-        let vxvr = cross_motion(g, &v, &vr);
-        let i_vxvr = inertia_motion(g, p, &vxvr);
-        let t1 = cross_force(g, &v, &ivr);
-        let t3 = cross_force(g, &vr, &iv);
-        let sum13 = add_spatial(g, &t1, &t3);
-        let b: Spatial = (
-            std::array::from_fn(|i| {
-                let d = g.add(sum13.0[i], i_vxvr.0[i]);
-                g.mul(half, d)
-            }),
-            std::array::from_fn(|i| {
-                let d = g.add(sum13.1[i], i_vxvr.1[i]);
-                g.mul(half, d)
-            }),
-        );
-        forces.push(add_spatial(g, &ia, &b));
-    }
-    let mut tau = vec![g.zero(); n];
-    for k in (0..n).rev() {
-        if k + 1 < n {
-            let moved = motions[k + 1].force_forward(g, &forces[k + 1]);
-            forces[k] = add_spatial(g, &forces[k], &moved);
+    (0..n)
+        .map(|i| {
+            let one = g.one();
+            let mut axis = motions[i].axis_motion(g, one);
+            let mut out = vec![axis];
+            for m in &motions[i + 1..] {
+                axis = m.motion_back(g, &axis);
+                out.push(axis);
+            }
+            out
+        })
+        .collect()
+}
+
+/// `axis · f` of a transported axis and a wrench (moment with the angular part, force with the linear part).
+pub fn project(g: &mut Graph, axis: &(V3, V3), f: &(V3, V3)) -> Id {
+    let a = g.dot(&axis.0, &f.0);
+    let b = g.dot(&axis.1, &f.1);
+    g.add(a, b)
+}
+
+/// The Coriolis matrix `C(q, q̇)` column by column: column `j` is the Slotine–Li recursion with `q̇_r = e_j`, no
+/// acceleration and no gravity. Its link wrenches vanish above link `j`, so the backward recursion stops at `j`
+/// (rows `i ≥ j`), and the rows above take the accumulated wrench of link `j` against joint `i`'s transported axis.
+pub fn coriolis_matrix(g: &mut Graph, motions: &[JointMotion], params: &LinkParameters, qd: &[Id]) -> Vec<Vec<Id>> {
+    let n = motions.len();
+    let axes = transported_axes(g, motions);
+    let zeros = vec![g.zero(); n];
+    let mut c = vec![vec![g.zero(); n]; n];
+    for j in 0..n {
+        let mut unit = zeros.clone();
+        unit[j] = g.one();
+        let wrenches = link_wrenches(g, motions, params, qd, &unit, &zeros, None);
+        let mut acc = wrenches[n - 1];
+        for k in (j..n).rev() {
+            if k + 1 < n {
+                let moved = motions[k + 1].force_forward(g, &acc);
+                acc = add_spatial(g, &wrenches[k], &moved);
+            }
+            c[k][j] = joint_component(motions[k].kind, &acc);
         }
-        tau[k] = match motions[k].kind {
-            JointKind::Revolute => forces[k].0[2],
-            JointKind::Prismatic => forces[k].1[2],
-        };
+        for i in 0..j {
+            c[i][j] = project(g, &axes[i][j - i], &acc);
+        }
     }
-    tau
+    c
 }

@@ -1,26 +1,32 @@
 //! Code generation: the base-parameter model of a robot as nonrecursive, allocation-free Rust.
 //!
 //! [`generate`] derives the model, its closed-form base parameters and the joint-frame chain, builds every function
-//! in one hash-consed expression graph ([`graph`]) — Newton–Euler for the inverse dynamics and gravity, composite
-//! rigid bodies for the inertia matrix, one Slotine–Li recursion per column for the Coriolis matrix (`q̇_r = e_j`),
-//! the grouping's base regressor, the standard → base map, an unrolled LDLᵀ for the forward dynamics — and emits
-//! them on fixed-size arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once
-//! per call, common subexpressions are shared across all outputs of a function, and the operation counts are
-//! reported. The graph builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the
-//! surface.
+//! in one hash-consed expression graph ([`graph`]) — a Newton–Euler recursion customized after Khalil & Kleinfinger
+//! for the inverse dynamics and gravity, composite rigid bodies for the inertia matrix, the same recursion in its
+//! Slotine–Li form for the Coriolis matrix (one column per `q̇_r = e_j`) and the base regressor (each link's wrench
+//! regressor projected on the transported joint axes), the standard → base map, an unrolled LDLᵀ for the forward
+//! dynamics — takes common factors out of each function's sums ([`Graph::factor`]) and emits them on fixed-size
+//! arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once per call, common
+//! subexpressions are shared across all outputs of a function, and the operation counts are reported. The graph
+//! builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the surface.
 //!
 //! The `symdyn gen` command and the `robot_model!` macro both call [`generate`], so their outputs are the same.
 //!
 //! # Operation counts, and where they can still fall
-//! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 598, mass matrix 340, gravity 78,
-//! Coriolis matrix 2883, base regressor 1527, forward dynamics 1094 (`symdyn gen puma560 --stats`). Against the
-//! published SymPyBotics counts (966 / 778 / 205 / 6453 / 1303) the first three and the Coriolis matrix are below
-//! 0.62×; the regressor is not. Ideas not yet taken: the Coriolis matrix as `n` passes of the Slotine–Li recursion
-//! recomputes the transported unit axes and `I v_r` per pass — a composite (CRBA-like) form of the Christoffel
-//! recursion, or scaling `a_r` by 2 so the `½` folds into `q̇`, would share them; the regressor propagates every
-//! column through the backward recursion separately — projecting each link's wrench regressor once per (joint, link)
-//! pair would share the transport; a factoring pass over the graph (`a·b + a·c → a·(b + c)` for single-use
-//! products) would help every function.
+//! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 541, mass matrix 331, gravity 78,
+//! Coriolis matrix 1431, base regressor 781, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds them).
+//! The 7-DOF Panda: 657 / 454 / 105 / 2675 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
+//! (966 / 778 / 205 / 6453 / 1303) every function is below 0.6×. What brought them there: the products `ω_r,a ω_b`
+//! formed once per link and shared by `U = ω̇̂_r + ω̂ ω̂_r` (the next origin's acceleration `U p`, the
+//! first-moment force `U MS`) and by the Euler moment written out entry by entry; the linear reference velocity
+//! eliminated from the Slotine–Li recursion; the regressor's per-link wrench regressors projected once per
+//! (joint, link) pair on the transported axes instead of carried through the backward recursion column by column.
+//! Ideas not yet taken: the Coriolis matrix (2.6 inverse dynamics) still runs one reference recursion per column
+//! (its rows below the diagonal come free with the backward recursion, the rows above from the transported axes) —
+//! a composite (CRBA-like) Christoffel recursion that shares the composite `B` across columns (Echeandia & Wensing
+//! 2021) would cut the per-(column, link) wrenches; the inverse dynamics could use trigonometric identities the
+//! graph cannot see: `sin² + cos² = 1` where a rotated vector's length is known (the second link's `ω`), and
+//! `sin(q₂ + q₃)` (not counted) for what crosses two parallel joints unchanged.
 
 pub(crate) mod builders;
 pub(crate) mod emit;
@@ -33,7 +39,7 @@ use quote::{format_ident, quote};
 
 use crate::dynamics::{ModelError, NumericModel};
 use crate::kinematics::joint_frames::{JointFrame, joint_frame_chain};
-use crate::params::grouping::{GroupingError, GroupingOptions, group_parameters};
+use crate::params::grouping::{BaseColumnSource, GroupingError, GroupingOptions, group_parameters};
 use crate::robot::Robot;
 use builders::{JointSignals, LinkParameters};
 use emit::{Arg, Function, MathLib, Output};
@@ -193,26 +199,38 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     // Inertia matrix.
     let h = builders::composite_inertia(&mut g, &motions, &params);
 
-    // Coriolis matrix, column j: the Slotine–Li recursion with q̇_r = e_j, no acceleration, no gravity.
-    let mut coriolis = vec![vec![g.zero(); n]; n];
-    for j in 0..n {
-        let mut unit = zeros.clone();
-        unit[j] = g.one();
-        let col = builders::slotine_li_newton_euler(&mut g, &motions, &params, &q_d, &unit, &zeros, None);
-        for i in 0..n {
-            coriolis[i][j] = col[i];
-        }
-    }
+    // Coriolis matrix: the Slotine–Li recursion with q̇_r = e_j for column j.
+    let coriolis = builders::coriolis_matrix(&mut g, &motions, &params, &q_d);
 
-    // Base regressor: the derivatives of the Slotine–Li torque (drive terms of q̇_r, q̈_r included) with respect to
-    // each base parameter — the torque is linear in them, so each derivative is that parameter's column.
+    // Base regressor: the Slotine–Li torque (drive terms of q̇_r, q̈_r included) is linear in the base parameters, and
+    // a link parameter enters only its own link's wrench. Its column is that wrench's derivative with respect to the
+    // parameter, projected on the transported axis of each joint at or above the link; a drive parameter's column
+    // is the derivative of the drive terms.
     let q_rd = inputs(&mut g, Input::Qrd, n);
     let q_rdd = inputs(&mut g, Input::Qrdd, n);
-    let sl = builders::slotine_li_newton_euler(&mut g, &motions, &params, &q_d, &q_rd, &q_rdd, Some(gravity));
+    let wrenches = builders::link_wrenches(&mut g, &motions, &params, &q_d, &q_rd, &q_rdd, Some(gravity));
     let sl_drives = builders::drive_terms(&mut g, &params, &q_rd, &q_rdd, &q_rd);
-    let sl_tau: Vec<Id> = sl.iter().zip(&sl_drives).map(|(&a, &d)| g.add(a, d)).collect();
-    let columns: Vec<Vec<Id>> = (0..b).map(|k| g.derivative(&sl_tau, Input::Beta(k))).collect();
-    let regressor: Vec<Vec<Id>> = (0..n).map(|i| (0..b).map(|k| columns[k][i]).collect()).collect();
+    let axes = builders::transported_axes(&mut g, &motions);
+    let mut regressor = vec![vec![g.zero(); b]; n];
+    for (k, parameter) in grouping.parameters.iter().enumerate() {
+        match parameter.source {
+            BaseColumnSource::JointFrame { link, .. } => {
+                let w = wrenches[link];
+                let flat = [w.0[0], w.0[1], w.0[2], w.1[0], w.1[1], w.1[2]];
+                let d = g.derivative(&flat, Input::Beta(k));
+                let y = ([d[0], d[1], d[2]], [d[3], d[4], d[5]]);
+                for i in 0..=link {
+                    regressor[i][k] = builders::project(&mut g, &axes[i][link - i], &y);
+                }
+            }
+            BaseColumnSource::Drive { .. } => {
+                let d = g.derivative(&sl_drives, Input::Beta(k));
+                for i in 0..n {
+                    regressor[i][k] = d[i];
+                }
+            }
+        }
+    }
 
     // Standard → base.
     let k = grouping.k_matrix(&model);
@@ -248,7 +266,7 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     let qdd_out = builders::ldlt_solve(&mut g, &h, &rhs);
 
     let arg = |name: &'static str, len: usize| Arg { name, len };
-    let functions = vec![
+    let functions: Vec<Function> = vec![
         Function {
             name: "mass_matrix",
             doc: " The inertia matrix `H(q)` (armature on the diagonal) for base parameters `beta`.".into(),
@@ -294,7 +312,26 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             output: Output::Vector(qdd_out),
         },
     ];
+    let functions = functions.into_iter().map(|f| factored(&mut g, f)).collect();
     Ok(Built { graph: g, functions, model, grouping, largest_dropped })
+}
+
+/// `f` with common factors taken out of its sums ([`Graph::factor`], over the function's own nodes, so that what
+/// another function shares does not count as shared).
+fn factored(g: &mut Graph, mut f: Function) -> Function {
+    f.output = match f.output {
+        Output::Vector(v) => Output::Vector(g.factor(&v)),
+        Output::Matrix(m) => {
+            let cols = m.first().map_or(0, Vec::len);
+            if cols == 0 {
+                Output::Matrix(m)
+            } else {
+                let flat = g.factor(&m.concat());
+                Output::Matrix(flat.chunks(cols).map(<[Id]>::to_vec).collect())
+            }
+        }
+    };
+    f
 }
 
 /// Below this magnitude relative to its scale, a constant of the joint-frame chain is dropped from the generated code:
