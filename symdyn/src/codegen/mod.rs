@@ -25,6 +25,7 @@
 pub(crate) mod builders;
 pub(crate) mod emit;
 pub mod graph;
+pub(crate) mod kinematics;
 
 use std::collections::BTreeMap;
 
@@ -247,8 +248,12 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
         .collect();
     let qdd_out = builders::ldlt_solve(&mut g, &h, &rhs);
 
+    // Kinematics of the description's link frames and of the tip.
+    let kin = kinematics::chain_kinematics(&mut g, &chain, &robot.tool, &q_d);
+
     let arg = |name: &'static str, len: usize| Arg { name, len };
-    let functions = vec![
+    let functions =
+        vec![
         Function {
             name: "mass_matrix",
             doc: " The inertia matrix `H(q)` (armature on the diagonal) for base parameters `beta`.".into(),
@@ -292,6 +297,38 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             doc: " The joint accelerations `q̈` for torques `tau`: `H q̈ = τ − h` solved by an unrolled LDLᵀ.".into(),
             args: vec![arg("q", n), arg("qd", n), arg("tau", n), arg("beta", b)],
             output: Output::Vector(qdd_out),
+        },
+        Function {
+            name: "link_poses",
+            doc: " Every link frame in the base frame, `T(0 ← F_j)(q)` as homogeneous 4 × 4 matrices (DH frame `j`, \
+                  URDF child link frame of joint `j`)."
+                .into(),
+            args: vec![arg("q", n)],
+            output: Output::Matrices(kin.link_poses),
+        },
+        Function {
+            name: "tip_pose",
+            doc: " The tip frame in the base frame, `T(0 ← tip)(q)` as a homogeneous 4 × 4 matrix: the last link frame \
+                  composed with the description's tool transform."
+                .into(),
+            args: vec![arg("q", n)],
+            output: Output::Matrix(kin.tip_pose),
+        },
+        Function {
+            name: "tip_jacobian",
+            doc: " The geometric Jacobian `J(q)` of the tip in the base frame: rows 0–2 the linear velocity of the tip \
+                  origin, rows 3–5 the angular velocity, per unit joint velocity."
+                .into(),
+            args: vec![arg("q", n)],
+            output: Output::Matrix(kin.tip_jacobian),
+        },
+        Function {
+            name: "tip_jacobian_dot_qd",
+            doc: " `J̇(q, q̇) q̇`: the tip's linear and angular acceleration at `q̈ = 0` (base frame), so that the tip \
+                  acceleration is `J q̈ + J̇ q̇`."
+                .into(),
+            args: vec![arg("q", n), arg("qd", n)],
+            output: Output::Vector(kin.tip_jacobian_dot_qd),
         },
     ];
     Ok(Built { graph: g, functions, model, grouping, largest_dropped })

@@ -18,7 +18,7 @@
 //! ```
 //! use symdyn::dynamics::rnea;
 //! use symdyn::robot::{DhConvention, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot};
-//! use symdyn::robot::StandardInertia;
+//! use symdyn::robot::{StandardInertia, Transform};
 //!
 //! // A point mass of 2 kg on a massless rod of 0.5 m, swinging about the base z axis, gravity along −y.
 //! let joint = Joint {
@@ -41,6 +41,7 @@
 //!     joints: vec![joint],
 //!     gravity: [Geom::num(0.0), Geom::num(-9.81), Geom::num(0.0)],
 //!     drive_terms: DriveTerms::NONE,
+//!     tool: Transform::IDENTITY,
 //! };
 //! let tau = rnea::inverse_dynamics(&robot, &[0.0], &[0.0], &[1.0])?;
 //! // m l² q̈ + m g l cos q
@@ -404,7 +405,13 @@ mod tests {
     }
 
     fn robot(joints: Vec<Joint>, gravity: [f64; 3]) -> Robot {
-        Robot { name: "test".into(), joints, gravity: gravity.map(Geom::num), drive_terms: DriveTerms::NONE }
+        Robot {
+            name: "test".into(),
+            joints,
+            gravity: gravity.map(Geom::num),
+            drive_terms: DriveTerms::NONE,
+            tool: Transform::IDENTITY,
+        }
     }
 
     fn diag(x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {

@@ -292,6 +292,8 @@ fn first_joints(robot: &Robot, k: usize) -> Robot {
         joints: robot.joints[..k].to_vec(),
         gravity: robot.gravity.clone(),
         drive_terms: robot.drive_terms,
+        // The cut robot's tip is its last link frame: the description's tool hangs off a link it no longer has.
+        tool: crate::robot::Transform::IDENTITY,
     }
 }
 

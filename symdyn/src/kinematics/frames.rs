@@ -1,5 +1,5 @@
 //! Numeric frames of a description: the transform of each joint at a position, the joint axes, the link frames in
-//! the base frame, and a joint's transform rewritten as a general frame (what locking a joint folds into the next).
+//! the base frame, the tip frame and its geometric Jacobian, and a joint's transform rewritten as a general frame (what locking a joint folds into the next).
 //! Exact (0, ±1) where the description's angles are multiples of π/2.
 
 use super::transform::exact_sin_cos;
@@ -72,6 +72,36 @@ pub fn link_frames(robot: &Robot, q: &[f64]) -> Vec<Transform> {
         frames.push(t);
     }
     frames
+}
+
+/// The transform from the base frame to the tip frame at `q`: the last link frame composed with [`Robot::tool`].
+pub fn tip_frame(robot: &Robot, q: &[f64]) -> Transform {
+    link_frames(robot, q).last().copied().unwrap_or(Transform::IDENTITY).compose(&robot.tool)
+}
+
+/// The geometric Jacobian of the tip frame at `q`, in the base frame, one column per joint: `[v; ω]` of the tip
+/// origin for a unit velocity of that joint — `[z × (p_tip − p); z]` for a revolute joint whose axis `z` passes
+/// through `p`, `[z; 0]` for a prismatic one. Computed from the numeric link frames and [`joint_axis_in_parent`]
+/// (the reference the generated `tip_jacobian` is checked and timed against).
+pub fn tip_jacobian(robot: &Robot, q: &[f64]) -> Vec<[f64; 6]> {
+    let frames = link_frames(robot, q);
+    let tip = frames.last().copied().unwrap_or(Transform::IDENTITY).compose(&robot.tool).translation;
+    (0..frames.len())
+        .map(|i| {
+            let parent = if i == 0 { Transform::IDENTITY } else { frames[i - 1] };
+            let (w, point) = joint_axis_in_parent(robot, i, q[i]);
+            let z = parent.rotate(w);
+            match robot.joints[i].kind {
+                JointKind::Revolute => {
+                    let p = parent.apply(point);
+                    let r = [tip[0] - p[0], tip[1] - p[1], tip[2] - p[2]];
+                    let v = [z[1] * r[2] - z[2] * r[1], z[2] * r[0] - z[0] * r[2], z[0] * r[1] - z[1] * r[0]];
+                    [v[0], v[1], v[2], z[0], z[1], z[2]]
+                }
+                JointKind::Prismatic => [z[0], z[1], z[2], 0.0, 0.0, 0.0],
+            }
+        })
+        .collect()
 }
 
 /// The geometry `prefix · T(q)` of a joint as a general frame, and the shift `s` from its old link frame to the new

@@ -8,7 +8,7 @@ pub mod joint_frames;
 pub mod symbolic;
 pub mod transform;
 
-pub use frames::{joint_axis_in_parent, joint_transform, link_frames};
+pub use frames::{joint_axis_in_parent, joint_transform, link_frames, tip_frame, tip_jacobian};
 pub use joint_frames::{JointFrame, joint_frame_chain};
 pub use symbolic::{Kinematics, KinematicsError, LinkTransform, SymbolTable};
 pub use transform::{Rotation, Transform, axis_rotation};

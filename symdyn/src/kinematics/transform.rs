@@ -111,6 +111,11 @@ impl Transform {
         out
     }
 
+    /// Applies the rotation alone to a vector (a direction, a velocity).
+    pub fn rotate(&self, v: [f64; 3]) -> [f64; 3] {
+        std::array::from_fn(|i| (0..3).map(|k| self.rotation[i][k] * v[k]).sum())
+    }
+
     /// The URDF origin transform: translation `xyz`, rotation `Rz(yaw) Ry(pitch) Rx(roll)`.
     pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
         let (sr, cr) = exact_sin_cos(rpy[0]);

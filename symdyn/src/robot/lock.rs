@@ -71,7 +71,7 @@ pub enum LockError {
 
 /// A copy of `robot` with the joints `locked` (0-based index, position) fixed; see the module docs for how links
 /// and transforms are merged. Drives of locked joints are dropped; the robot's name, gravity and drive terms are
-/// kept.
+/// kept; the [tool](Robot::tool) is carried into the new last link frame, so the tip stays the same body frame.
 pub fn lock_joints(robot: &Robot, locked: &[(usize, f64)]) -> Result<Robot, LockError> {
     let n = robot.dof();
     let mut position: Vec<Option<f64>> = vec![None; n];
@@ -123,7 +123,9 @@ pub fn lock_joints(robot: &Robot, locked: &[(usize, f64)]) -> Result<Robot, Lock
             }
         }
     }
-    Ok(Robot { joints, ..robot.clone() })
+    // The tip keeps its place: after the last moving joint, `pending` maps the frame of the last joint walked (a
+    // locked one, or the moved frame of the last moving one) to the new last link frame.
+    Ok(Robot { joints, tool: pending.compose(&robot.tool), ..robot.clone() })
 }
 
 #[cfg(test)]
@@ -154,6 +156,7 @@ mod tests {
             joints,
             gravity: [Geom::num(0.3), Geom::num(-0.5), Geom::num(-9.81)],
             drive_terms: DriveTerms { armature: true, viscous: true, coulomb: true, offset: true },
+            tool: Transform::IDENTITY,
         }
     }
 

@@ -209,6 +209,11 @@ pub struct Robot {
     pub gravity: [Geom; 3],
     /// The drive terms present in the model's parameter vector.
     pub drive_terms: DriveTerms,
+    /// The tip (tool) frame in the last link frame: `x_last = rotation · x_tip + translation`. Identity by default;
+    /// a TOML description sets it with `tool = { xyz, rpy }`, a URDF import with the fixed transform from the last
+    /// movable joint's child link to the tip link. The generated `tip_pose`, `tip_jacobian` and
+    /// `tip_jacobian_dot_qd` and the numeric [`tip_frame`](crate::kinematics::frames::tip_frame) are of this frame.
+    pub tool: Transform,
 }
 
 impl Robot {

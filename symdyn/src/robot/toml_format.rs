@@ -5,6 +5,7 @@
 //! convention = "standard"          # DH convention of every joint: "standard" or "modified"
 //! gravity = [0.0, 0.0, -9.81]      # base frame, m/s² (default); an entry may be { symbol = "g_z", value = -9.81 }
 //! drive_terms = ["armature", "viscous", "coulomb", "offset"]   # optional; see below
+//! tool = { xyz = [0.0, 0.0, 0.1], rpy = [0.0, 0.0, "pi/2"] }    # optional: the tip frame in the last link frame
 //!
 //! [[joint]]
 //! name = "q1"                      # optional; default q1, q2, …
@@ -42,7 +43,7 @@
 //! `[c₊, c₋]` (`c₊ ≥ 0 ≥ c₋`) becomes `Fc = (c₊ − c₋)/2` and adds `(c₊ + c₋)/2` to the offset.
 //!
 //! Checks. Every number must be finite (TOML's `nan` and `inf` are errors) and at most
-//! [`MAX_MAGNITUDE`] in magnitude, the arrays `com`, `gravity` (3 entries) and
+//! [`MAX_MAGNITUDE`] in magnitude, the arrays `com`, `gravity`, `tool.xyz`, `tool.rpy` (3 entries) and
 //! `position_limits` (2) must have exactly their length, masses ≥ 0, position limits increasing,
 //! velocity limits > 0, joint names unique; an inertia tensor about the centre of mass with a negative eigenvalue is
 //! an error. Inconsistent but common published data (principal moments violating the triangle inequality, a massless
@@ -53,6 +54,11 @@
 //! same form (shown by name, entering the model by value). Symbol names are identifiers (`[A-Za-z_][A-Za-z0-9_]*`)
 //! and not one of the names the printed model uses for something else ([`reserved_symbol`]: `S2`, `C1`, `q1`,
 //! `qd1`, `M2`, `XX3`, `ZZR1`, `pi`, …). A byte-order mark at the start of the text is skipped.
+//!
+//! `tool` places the tip frame (of the generated `tip_pose`, `tip_jacobian`) in the last link frame like a URDF
+//! origin: translation `xyz` (m, default zeros), then rotation `Rz(yaw) Ry(pitch) Rx(roll)` of `rpy = [roll, pitch,
+//! yaw]` (rad, default zeros); each has exactly 3 entries, lengths and angles in the forms of `a` and `alpha`.
+//! Without it the tip is the last link frame.
 //!
 //! `drive_terms` lists which drive terms the model carries as standard parameters. Default: armature, viscous and
 //! Coulomb friction, plus the offset when any joint has a nonzero offset (its own, or the mean of an asymmetric
@@ -69,7 +75,7 @@ use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use super::validate::{self, LinkContext};
 use super::{
     DescriptionError, DhConvention, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, MAX_MAGNITUDE,
-    Robot, StandardInertia, Warning, is_usable_number,
+    Robot, StandardInertia, Transform, Warning, is_usable_number,
 };
 
 /// A number, a `k*pi/n` angle expression, or a named symbol with a value.
@@ -232,6 +238,17 @@ pub enum ConventionSpec {
     Modified,
 }
 
+/// The `tool = { xyz, rpy }` table: the tip frame in the last link frame, `T = Trans(xyz) · Rz(yaw) Ry(pitch)
+/// Rx(roll)` as a URDF origin; each entry defaults to zeros.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ToolSpec {
+    /// Translation (m), exactly 3 entries (checked when the description is built).
+    pub xyz: Option<Vec<GeomSpec>>,
+    /// Roll, pitch, yaw (rad), exactly 3 entries (checked when the description is built).
+    pub rpy: Option<Vec<GeomSpec>>,
+}
+
 /// A whole description file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -246,6 +263,8 @@ pub struct RobotSpec {
     pub gravity: Option<Vec<GeomSpec>>,
     /// The drive terms in the model.
     pub drive_terms: Option<Vec<String>>,
+    /// The tip frame in the last link frame (default: the last link frame).
+    pub tool: Option<ToolSpec>,
     /// The joints, base outwards (none given is reported as a robot-level error, not a syntax error).
     #[serde(rename = "joint", default)]
     pub joints: Vec<JointSpec>,
@@ -352,9 +371,31 @@ fn build(spec: &RobotSpec, file: &str) -> Result<(Robot, Vec<Warning>), Descript
             t
         }
     };
-    let robot = Robot { name: spec.name.clone(), joints, gravity, drive_terms };
+    let tool = match &spec.tool {
+        None => Transform::IDENTITY,
+        Some(t) => tool(t, file)?,
+    };
+    let robot = Robot { name: spec.name.clone(), joints, gravity, drive_terms, tool };
     warnings.extend(validate::drive_term_warnings(&robot, file));
     Ok((robot, warnings))
+}
+
+/// The tool transform of a `tool` table: `xyz` lengths and `rpy` angles, each exactly 3 entries in any form a
+/// length or an angle of a joint takes (a symbol enters by its value).
+fn tool(spec: &ToolSpec, file: &str) -> Result<Transform, DescriptionError> {
+    let vector = |field: &str, entries: &Option<Vec<GeomSpec>>, q: Quantity, what: &str| {
+        let Some(entries) = entries else { return Ok([0.0; 3]) };
+        let [x, y, z] = entries.as_slice() else {
+            return Err(robot_field(file, field, format!("must have exactly 3 entries {what}, got {}", entries.len())));
+        };
+        let entry = |axis: &str, g: &GeomSpec| {
+            geom(g, q).map(|g| g.value).map_err(|m| robot_field(file, field, format!("{axis} entry: {m}")))
+        };
+        Ok([entry("x", x)?, entry("y", y)?, entry("z", z)?])
+    };
+    let xyz = vector("tool.xyz", &spec.xyz, Quantity::Length, "[x, y, z] (m, last link frame)")?;
+    let rpy = vector("tool.rpy", &spec.rpy, Quantity::Angle, "[roll, pitch, yaw] (rad)")?;
+    Ok(Transform::from_xyz_rpy(xyz, rpy))
 }
 
 fn build_joint(

@@ -25,7 +25,9 @@
 //! - `fixed`: its origin is composed into the origin of the next movable joint, so every link frame stays the URDF
 //!   child frame; the link it carries is merged (inertia moved by [`StandardInertia::transformed`] and added with
 //!   [`StandardInertia::plus`]) into the last movable link before it. Before the first movable joint such links
-//!   belong to the base and are ignored; after the last one (flange, hand, tool) they merge into the last link.
+//!   belong to the base and are ignored; after the last one (flange, hand, tool) they merge into the last link,
+//!   and their composed origins give [`Robot::tool`], the tip link's frame in the last link frame (the frame of
+//!   the generated `tip_pose`).
 //! - `floating`, `planar`, `spherical` on the chain: an error.
 //!
 //! A chain joint with `<mimic>` is imported as an independent joint, with a warning.
@@ -174,7 +176,7 @@ pub fn from_urdf_str(
         warnings: Vec::new(),
         locked: BTreeSet::new(),
     };
-    import.run(base, tip, &chain)?;
+    let tool = import.run(base, tip, &chain)?;
     import.warn_unused_lock_positions();
     if !snapped.is_empty() {
         const SHOWN: usize = 6;
@@ -196,6 +198,7 @@ pub fn from_urdf_str(
         joints: import.joints,
         gravity: [Geom::num(0.0), Geom::num(0.0), Geom::num(-9.81)],
         drive_terms: DriveTerms::DEFAULT,
+        tool,
     };
     Ok((robot, import.warnings))
 }
@@ -450,7 +453,9 @@ impl Import<'_, '_> {
         self.warnings.push(Warning { file: self.file.to_string(), message });
     }
 
-    fn run(&mut self, base: usize, tip: usize, chain: &[usize]) -> Result<(), DescriptionError> {
+    /// Builds the chain's joints; returns the tip link's frame in the last movable link frame (the fixed joints after
+    /// the last movable one composed).
+    fn run(&mut self, base: usize, tip: usize, chain: &[usize]) -> Result<Transform, DescriptionError> {
         let urdf = self.tree.urdf;
         // `pending`: the current URDF link frame in the last movable link frame (the base frame before the first).
         let mut pending = Transform::IDENTITY;
@@ -490,7 +495,7 @@ impl Import<'_, '_> {
                 self.tree.name(tip)
             )));
         }
-        Ok(())
+        Ok(pending)
     }
 
     /// Handles the joints below chain link `link` that are not on the chain; `at` is the pose of `link` in the

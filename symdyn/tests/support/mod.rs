@@ -78,6 +78,7 @@ pub fn puma560() -> Robot {
         joints,
         gravity: [Geom::num(0.0), Geom::num(0.0), Geom::num(-9.81)],
         drive_terms: DriveTerms { armature: true, viscous: true, coulomb: true, offset: true },
+        tool: symdyn::robot::Transform::IDENTITY,
     }
 }
 
