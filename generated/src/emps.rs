@@ -139,6 +139,46 @@ impl Emps {
         r[0] = r[0] * r[1];
         [r[0]]
     }
+    /// Every link frame in the base frame, `T(0 ← F_j)(q)` as homogeneous 4 × 4 matrices (DH frame `j`, URDF child link frame of joint `j`).
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn link_poses(q: &[f64; 1]) -> [[[f64; 4]; 4]; 1] {
+        let mut r = [0.0_f64; 1];
+        [
+            [
+                [1.0, 0.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0, 0.0],
+                [0.0, 0.0, 1.0, q[0]],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+        ]
+    }
+    /// The tip frame in the base frame, `T(0 ← tip)(q)` as a homogeneous 4 × 4 matrix: the last link frame composed with the description's tool transform.
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn tip_pose(q: &[f64; 1]) -> [[f64; 4]; 4] {
+        let mut r = [0.0_f64; 1];
+        [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, q[0]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    }
+    /// The geometric Jacobian `J(q)` of the tip in the base frame: rows 0–2 the linear velocity of the tip origin, rows 3–5 the angular velocity, per unit joint velocity.
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn tip_jacobian(q: &[f64; 1]) -> [[f64; 1]; 6] {
+        let mut r = [0.0_f64; 1];
+        [[0.0], [0.0], [1.0], [0.0], [0.0], [0.0]]
+    }
+    /// `J̇(q, q̇) q̇`: the tip's linear and angular acceleration at `q̈ = 0` (base frame), so that the tip acceleration is `J q̈ + J̇ q̇`.
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn tip_jacobian_dot_qd(q: &[f64; 1], qd: &[f64; 1]) -> [f64; 6] {
+        let mut r = [0.0_f64; 1];
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    }
     /// `sign(x)` with `sign(0) = 0` (the Coulomb friction's velocity dependence).
     #[inline]
     #[allow(dead_code)]
@@ -218,5 +258,19 @@ impl symdyn_model::RobotModel<1, 4> for Emps {
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 4]> {
         let pi: &[f64; 13] = pi.try_into().ok()?;
         Some(Emps::base_parameters(pi))
+    }
+}
+impl symdyn_model::RobotKinematics<1> for Emps {
+    fn link_poses(&self, q: &[f64; 1]) -> [[[f64; 4]; 4]; 1] {
+        Emps::link_poses(q)
+    }
+    fn tip_pose(&self, q: &[f64; 1]) -> [[f64; 4]; 4] {
+        Emps::tip_pose(q)
+    }
+    fn tip_jacobian(&self, q: &[f64; 1]) -> [[f64; 1]; 6] {
+        Emps::tip_jacobian(q)
+    }
+    fn tip_jacobian_dot_qd(&self, q: &[f64; 1], qd: &[f64; 1]) -> [f64; 6] {
+        Emps::tip_jacobian_dot_qd(q, qd)
     }
 }

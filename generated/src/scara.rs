@@ -958,6 +958,171 @@ impl Scara {
         r[0] = r[0] - r[4];
         [r[0], r[1], r[2], r[3]]
     }
+    /// Every link frame in the base frame, `T(0 ← F_j)(q)` as homogeneous 4 × 4 matrices (DH frame `j`, URDF child link frame of joint `j`).
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn link_poses(q: &[f64; 4]) -> [[[f64; 4]; 4]; 4] {
+        let mut r = [0.0_f64; 15];
+        r[0] = q[0].sin();
+        r[1] = q[0].cos();
+        r[2] = q[1].sin();
+        r[3] = q[1].cos();
+        r[4] = q[3].sin();
+        r[5] = q[3].cos();
+        r[6] = -r[0];
+        r[7] = r[1] * 0.4;
+        r[8] = r[0] * 0.4;
+        r[9] = r[1] * r[3];
+        r[10] = r[0] * r[2];
+        r[3] = r[0] * r[3];
+        r[2] = r[1] * r[2];
+        r[9] = r[9] - r[10];
+        r[2] = r[3] + r[2];
+        r[3] = -r[2];
+        r[10] = 0.3 * r[9];
+        r[11] = 0.3 * r[2];
+        r[10] = r[7] + r[10];
+        r[11] = r[8] + r[11];
+        r[12] = 0.35 + q[2];
+        r[13] = r[5] * r[9];
+        r[14] = r[4] * r[2];
+        r[5] = r[5] * r[2];
+        r[4] = r[4] * r[9];
+        r[13] = r[13] - r[14];
+        r[4] = r[5] + r[4];
+        r[5] = -r[4];
+        [
+            [
+                [r[1], r[6], 0.0, r[7]],
+                [r[0], r[1], 0.0, r[8]],
+                [0.0, 0.0, 1.0, 0.35],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+            [
+                [r[9], r[3], 0.0, r[10]],
+                [r[2], r[9], 0.0, r[11]],
+                [0.0, 0.0, 1.0, 0.35],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+            [
+                [r[9], r[3], 0.0, r[10]],
+                [r[2], r[9], 0.0, r[11]],
+                [0.0, 0.0, 1.0, r[12]],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+            [
+                [r[13], r[5], 0.0, r[10]],
+                [r[4], r[13], 0.0, r[11]],
+                [0.0, 0.0, 1.0, r[12]],
+                [0.0, 0.0, 0.0, 1.0],
+            ],
+        ]
+    }
+    /// The tip frame in the base frame, `T(0 ← tip)(q)` as a homogeneous 4 × 4 matrix: the last link frame composed with the description's tool transform.
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn tip_pose(q: &[f64; 4]) -> [[f64; 4]; 4] {
+        let mut r = [0.0_f64; 10];
+        r[0] = q[0].sin();
+        r[1] = q[0].cos();
+        r[2] = q[1].sin();
+        r[3] = q[1].cos();
+        r[4] = q[3].sin();
+        r[5] = q[3].cos();
+        r[6] = r[1] * 0.4;
+        r[7] = r[0] * 0.4;
+        r[8] = r[1] * r[3];
+        r[9] = r[0] * r[2];
+        r[0] = r[0] * r[3];
+        r[1] = r[1] * r[2];
+        r[2] = r[8] - r[9];
+        r[0] = r[0] + r[1];
+        r[1] = 0.3 * r[2];
+        r[3] = 0.3 * r[0];
+        r[1] = r[6] + r[1];
+        r[3] = r[7] + r[3];
+        r[6] = 0.35 + q[2];
+        r[7] = r[5] * r[2];
+        r[8] = r[4] * r[0];
+        r[0] = r[5] * r[0];
+        r[2] = r[4] * r[2];
+        r[4] = r[7] - r[8];
+        r[0] = r[0] + r[2];
+        r[2] = -r[0];
+        [
+            [r[4], r[2], 0.0, r[1]],
+            [r[0], r[4], 0.0, r[3]],
+            [0.0, 0.0, 1.0, r[6]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    }
+    /// The geometric Jacobian `J(q)` of the tip in the base frame: rows 0–2 the linear velocity of the tip origin, rows 3–5 the angular velocity, per unit joint velocity.
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn tip_jacobian(q: &[f64; 4]) -> [[f64; 4]; 6] {
+        let mut r = [0.0_f64; 8];
+        r[0] = q[0].sin();
+        r[1] = q[0].cos();
+        r[2] = q[1].sin();
+        r[3] = q[1].cos();
+        r[4] = r[1] * 0.4;
+        r[5] = r[0] * 0.4;
+        r[6] = r[1] * r[3];
+        r[7] = r[0] * r[2];
+        r[0] = r[0] * r[3];
+        r[1] = r[1] * r[2];
+        r[2] = r[6] - r[7];
+        r[0] = r[0] + r[1];
+        r[1] = 0.3 * r[2];
+        r[0] = 0.3 * r[0];
+        r[1] = r[4] + r[1];
+        r[0] = r[5] + r[0];
+        r[2] = -r[0];
+        r[3] = r[1] - r[4];
+        r[0] = r[5] - r[0];
+        [
+            [r[2], r[0], 0.0, 0.0],
+            [r[1], r[3], 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0, 1.0],
+        ]
+    }
+    /// `J̇(q, q̇) q̇`: the tip's linear and angular acceleration at `q̈ = 0` (base frame), so that the tip acceleration is `J q̈ + J̇ q̇`.
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn tip_jacobian_dot_qd(q: &[f64; 4], qd: &[f64; 4]) -> [f64; 6] {
+        let mut r = [0.0_f64; 9];
+        r[0] = q[0].sin();
+        r[1] = q[0].cos();
+        r[2] = q[1].sin();
+        r[3] = q[1].cos();
+        r[4] = qd[0] + qd[1];
+        r[5] = r[1] * 0.4;
+        r[6] = r[0] * 0.4;
+        r[7] = r[1] * r[3];
+        r[8] = r[0] * r[2];
+        r[0] = r[0] * r[3];
+        r[1] = r[1] * r[2];
+        r[2] = r[7] - r[8];
+        r[0] = r[0] + r[1];
+        r[1] = 0.3 * r[2];
+        r[0] = 0.3 * r[0];
+        r[2] = qd[0] * r[6];
+        r[3] = qd[0] * r[5];
+        r[3] = qd[0] * r[3];
+        r[2] = qd[0] * r[2];
+        r[0] = r[4] * r[0];
+        r[1] = r[4] * r[1];
+        r[1] = r[4] * r[1];
+        r[0] = r[4] * r[0];
+        r[1] = r[3] + r[1];
+        r[1] = -r[1];
+        r[0] = r[2] + r[0];
+        r[0] = -r[0];
+        [r[1], r[0], 0.0, 0.0, 0.0, 0.0]
+    }
     /// `sign(x)` with `sign(0) = 0` (the Coulomb friction's velocity dependence).
     #[inline]
     #[allow(dead_code)]
@@ -1037,5 +1202,19 @@ impl symdyn_model::RobotModel<4, 15> for Scara {
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 15]> {
         let pi: &[f64; 48] = pi.try_into().ok()?;
         Some(Scara::base_parameters(pi))
+    }
+}
+impl symdyn_model::RobotKinematics<4> for Scara {
+    fn link_poses(&self, q: &[f64; 4]) -> [[[f64; 4]; 4]; 4] {
+        Scara::link_poses(q)
+    }
+    fn tip_pose(&self, q: &[f64; 4]) -> [[f64; 4]; 4] {
+        Scara::tip_pose(q)
+    }
+    fn tip_jacobian(&self, q: &[f64; 4]) -> [[f64; 4]; 6] {
+        Scara::tip_jacobian(q)
+    }
+    fn tip_jacobian_dot_qd(&self, q: &[f64; 4], qd: &[f64; 4]) -> [f64; 6] {
+        Scara::tip_jacobian_dot_qd(q, qd)
     }
 }

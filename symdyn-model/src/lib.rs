@@ -1,5 +1,6 @@
 //! `RobotModel`: the small runtime trait that every generated model implements, so that controllers, simulators and
-//! identification code are written once for any robot.
+//! identification code are written once for any robot; and [`RobotKinematics`], its forward kinematics (link and
+//! tip poses, the tip Jacobian and `J̇ q̇`), implemented by every generated model too.
 //!
 //! The trait lives in its own crate with no dependencies and no `std`, so that a crate running a model (a controller,
 //! a simulator, firmware) depends on this trait alone and never on the symbolic engine that wrote the model: the
@@ -14,8 +15,10 @@
 
 #![no_std]
 
+mod kinematics;
 mod phase;
 
+pub use kinematics::{Pose, RobotKinematics};
 pub use phase::{Phase, TermKind};
 
 /// `sign(x)` with `sign(0) = 0` (unlike `f64::signum`, which gives 1 at +0): the Coulomb term of every model, the

@@ -51,4 +51,4 @@ pub use codegen::{CodegenOptions, Generated, generate};
 pub use dynamics::{NumericModel, SymbolicModel};
 pub use params::{BaseParameters, base_parameters};
 pub use robot::{DescriptionError, Robot};
-pub use symdyn_model::RobotModel;
+pub use symdyn_model::{RobotKinematics, RobotModel};

@@ -8,6 +8,13 @@
 //! let tau = Scara::inverse_dynamics(&q, &qd, &qdd, &beta);
 //! let back = Scara::forward_dynamics(&q, &qd, &tau, &beta);
 //! assert!(back.iter().zip(&qdd).all(|(a, b)| (a - b).abs() < 1e-9));
+//!
+//! // The forward kinematics, through the no_std trait: the tip velocity J q̇ has the tip's angular velocity about
+//! // the vertical, the sum of the three revolute joints' velocities.
+//! use symdyn_model::RobotKinematics;
+//! let j = Scara.tip_jacobian(&q);
+//! let wz: f64 = (0..4).map(|k| j[5][k] * qd[k]).sum();
+//! assert!((wz - (qd[0] + qd[1] + qd[3])).abs() < 1e-12);
 //! ```
 
 #![no_std]

@@ -3,7 +3,8 @@
 //! [`generate`] derives the model, its closed-form base parameters and the joint-frame chain, builds every function
 //! in one hash-consed expression graph ([`graph`]) — Newton–Euler for the inverse dynamics and gravity, composite
 //! rigid bodies for the inertia matrix, one Slotine–Li recursion per column for the Coriolis matrix (`q̇_r = e_j`),
-//! the grouping's base regressor, the standard → base map, an unrolled LDLᵀ for the forward dynamics — and emits
+//! the grouping's base regressor, the standard → base map, an unrolled LDLᵀ for the forward dynamics, the forward
+//! kinematics of the description's link frames and of the tip with its Jacobian and `J̇ q̇` (`kinematics.rs`) — and emits
 //! them on fixed-size arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once
 //! per call, common subexpressions are shared across all outputs of a function, and the operation counts are
 //! reported. The graph builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the
@@ -45,7 +46,9 @@ use graph::{Graph, Id, Input, OpCount};
 pub struct CodegenOptions {
     /// The generated type's name (default: the robot's name in CamelCase).
     pub type_name: Option<String>,
-    /// Emit `no_std` code: `libm` for sin/cos/sqrt and no implementation of the std-only runtime trait.
+    /// Emit `no_std` code: `libm` for sin/cos/sqrt and no implementation of [`RobotModel`](symdyn_model::RobotModel);
+    /// the `no_std` [`RobotKinematics`](symdyn_model::RobotKinematics) is implemented, so the crate including the
+    /// code depends on `symdyn-model`.
     pub no_std: bool,
 }
 
@@ -59,7 +62,8 @@ pub struct Stats {
     /// Number of base parameters.
     pub base: usize,
     /// Per function name (`inverse_dynamics`, `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
-    /// `slotine_li_regressor`, `forward_dynamics`), its operation count.
+    /// `slotine_li_regressor`, `forward_dynamics`, `link_poses`, `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`),
+    /// its operation count.
     pub functions: BTreeMap<String, OpCount>,
     /// The largest constant left out of the code as negligible ([`NEGLIGIBLE`]); `None` when nothing was dropped.
     pub largest_dropped: Option<DroppedTerm>,
@@ -449,6 +453,17 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
             }
         }
     };
+    // The kinematics trait has no std-only part: implemented in no_std code too.
+    let kinematics_impl = quote! {
+        impl symdyn_model::RobotKinematics<#nl> for #ty {
+            fn link_poses(&self, q: &[f64; #nl]) -> [[[f64; 4]; 4]; #nl] { #ty::link_poses(q) }
+            fn tip_pose(&self, q: &[f64; #nl]) -> [[f64; 4]; 4] { #ty::tip_pose(q) }
+            fn tip_jacobian(&self, q: &[f64; #nl]) -> [[f64; #nl]; 6] { #ty::tip_jacobian(q) }
+            fn tip_jacobian_dot_qd(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; 6] {
+                #ty::tip_jacobian_dot_qd(q, qd)
+            }
+        }
+    };
     let tokens = quote! {
         #[doc = #doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -489,6 +504,8 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
         }
 
         #trait_impl
+
+        #kinematics_impl
     };
     Ok(Generated { tokens, stats, type_name })
 }
