@@ -17,9 +17,11 @@
 //!
 //! The expansion is `pub struct TypeName;`, `impl TypeName { … }` with the description's constants (`DOF`, `BASE`,
 //! `JOINT_NAMES`, `BASE_PARAMETERS`, …) and the functions `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
-//! `inverse_dynamics`, `slotine_li_regressor`, `base_parameters`, `forward_dynamics`, a private helper `fn sign`,
-//! and `impl symdyn_model::RobotModel<N, B> for TypeName`. So the calling crate depends on `symdyn-model` (and on
-//! `libm` with `no_std`), and each module holds at most one model (the helper's name would clash).
+//! `inverse_dynamics`, `slotine_li_regressor`, `base_parameters`, `forward_dynamics`, the kinematics `link_poses`,
+//! `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`, a private helper `fn sign`, `impl
+//! symdyn_model::RobotModel<N, B> for TypeName` (not with `no_std`) and `impl symdyn_model::RobotKinematics<N> for
+//! TypeName`. So the calling crate depends on `symdyn-model` (and on `libm` with `no_std`), and each module holds at
+//! most one model (the helper's name would clash).
 //!
 //! A file-based model, evaluated (the description is the paper's SCARA shipped with symdyn):
 //!
@@ -39,7 +41,7 @@
 //! # The inline DH table
 //!
 //! The keys mirror the TOML format of `symdyn::robot::toml_format`: the robot-level keys are the same
-//! (`name` — default: the type name —, `description`, `convention`, `gravity`, `drive_terms`), `[[joint]]` becomes
+//! (`name` — default: the type name —, `description`, `convention`, `gravity`, `drive_terms`, `tool`), `[[joint]]` becomes
 //! the `joints` list of `revolute { … }` and `prismatic { … }` entries, and the keys of `[joint.link]` sit in the
 //! joint: `mass`, `com`, `inertia` (`[xx, yy, zz]` principal moments about the centre of mass, or the table
 //! `{ about: com | origin, xx, yy, zz, xy, xz, yz }`) and `link_name`. Joint keys: `name`, `a`, `alpha`, `d`,
@@ -52,6 +54,7 @@
 //! symdyn_macros::robot_model!(TwoLink {
 //!     convention: standard,
 //!     gravity: [0.0, -9.81, 0.0],
+//!     tool: { xyz: [0.3, 0.0, 0.0] },
 //!     joints: [
 //!         revolute { a: 0.4, alpha: 0.0, d: 0.0, mass: 2.0, com: [-0.2, 0.0, 0.0], inertia: [0.01, 0.02, 0.02],
 //!                    drive: { armature: 0.1, viscous: 0.5 } },
@@ -62,6 +65,8 @@
 //! assert_eq!((TwoLink::DOF, TwoLink::NAME), (2, "TwoLink"));
 //! let h = TwoLink::mass_matrix(&[0.0, 0.5], &TwoLink::BASE_PARAMETERS);
 //! assert!(h[0][0] > h[1][1] && h[0][1] == h[1][0]);
+//! // Stretched out along x, the tip is 0.4 + 0.3 + 0.3 m (the tool) from the base.
+//! assert!((TwoLink::tip_pose(&[0.0, 0.0])[0][3] - 1.0).abs() < 1e-12);
 //! ```
 //!
 //! # Errors

@@ -19,7 +19,7 @@ use syn::ext::IdentExt;
 use symdyn::robot::{DescriptionError, Robot};
 
 /// The robot-level keys of the inline table.
-const ROBOT_KEYS: &[&str] = &["name", "description", "convention", "gravity", "drive_terms", "joints"];
+const ROBOT_KEYS: &[&str] = &["name", "description", "convention", "gravity", "drive_terms", "tool", "joints"];
 /// The keys of one joint: its own, then those of the link it moves.
 const JOINT_KEYS: &[&str] = &[
     "name",
@@ -416,7 +416,7 @@ fn translate(type_name: &Ident, table: &Group) -> Result<Translation, syn::Error
             w.key_value("name", &value, 0, "name", "name");
         }
     }
-    for key in ["description", "convention", "gravity", "drive_terms"] {
+    for key in ["description", "convention", "gravity", "drive_terms", "tool"] {
         if let Some(e) = get(&top, key) {
             w.key_value(key, &e.value, 0, key, key);
         }
