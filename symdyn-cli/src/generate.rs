@@ -30,7 +30,7 @@ pub struct GenArgs {
     /// The generated type's name (default: the robot's name in CamelCase).
     #[arg(long, value_name = "NAME")]
     pub type_name: Option<String>,
-    /// Emit no_std code (libm for sin/cos/sqrt; no implementation of the std runtime trait).
+    /// Emit no_std code (libm for sin/cos/sqrt; RobotKinematics implemented, RobotModel not).
     #[arg(long)]
     pub no_std: bool,
 }

@@ -295,10 +295,19 @@ fn gen_stats_json_has_exactly_the_documented_shape() {
             "forward_dynamics",
             "gravity_torques",
             "inverse_dynamics",
+            "link_poses",
             "mass_matrix",
-            "slotine_li_regressor"
+            "slotine_li_regressor",
+            "tip_jacobian",
+            "tip_jacobian_dot_qd",
+            "tip_pose"
         ]
     );
+    // The text form lists the same functions.
+    let table = stdout(&symdyn(&["gen", "scara", "--stats"]));
+    for name in ["link_poses", "tip_pose", "tip_jacobian", "tip_jacobian_dot_qd"] {
+        assert!(table.lines().any(|l| l.split_whitespace().next() == Some(name)), "{name} missing from\n{table}");
+    }
     for (name, c) in v["functions"].as_object().unwrap() {
         let (add, mul, total) = (c["add"].as_u64().unwrap(), c["mul"].as_u64().unwrap(), c["total"].as_u64().unwrap());
         assert_eq!(add + mul, total, "{name}: {c}");

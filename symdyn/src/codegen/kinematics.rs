@@ -181,7 +181,7 @@ pub(crate) fn chain_kinematics(g: &mut Graph, chain: &[JointFrame], tool: &Trans
     let tip = add3(g, &last.origin, &tip_offset);
     let tip_pose = homogeneous(g, &tip_rotation, &tip);
 
-    let mut tip_jacobian = vec![Vec::with_capacity(chain.len()); 6];
+    let mut tip_jacobian: Vec<Vec<Id>> = (0..6).map(|_| Vec::with_capacity(chain.len())).collect();
     for p in &placed {
         let col: [Id; 6] = match p.kind {
             JointKind::Revolute => {
