@@ -14,7 +14,8 @@
 //!
 //! # Operation counts, and where they can still fall
 //! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 598, mass matrix 340, gravity 78,
-//! Coriolis matrix 2883, base regressor 1527, forward dynamics 1094 (`symdyn gen puma560 --stats`). Against the
+//! Coriolis matrix 2883, base regressor 1527, forward dynamics 1094 (`symdyn gen puma560 --stats`); kinematics: link
+//! poses 93, tip pose 92, tip Jacobian 92, `J̇ q̇` 216. Against the
 //! published SymPyBotics counts (966 / 778 / 205 / 6453 / 1303) the first three and the Coriolis matrix are below
 //! 0.62×; the regressor is not. Ideas not yet taken: the Coriolis matrix as `n` passes of the Slotine–Li recursion
 //! recomputes the transported unit axes and `I v_r` per pass — a composite (CRBA-like) form of the Christoffel
