@@ -5,7 +5,8 @@
 //! for the inverse dynamics and gravity, composite rigid bodies for the inertia matrix, the same recursion in its
 //! Slotine–Li form for the Coriolis matrix (one column per `q̇_r = e_j`) and the base regressor (each link's wrench
 //! regressor projected on the transported joint axes), the standard → base map, an unrolled LDLᵀ for the forward
-//! dynamics — takes common factors out of each function's sums ([`Graph::factor`]) and emits them on fixed-size
+//! dynamics, the forward kinematics of the description's link frames and of the tip with its Jacobian and `J̇ q̇`
+//! (`kinematics.rs`) — takes common factors out of each function's sums ([`Graph::factor`]) and emits them on fixed-size
 //! arrays with the base parameters `β` as a runtime argument. Sines and cosines are computed once per call, common
 //! subexpressions are shared across all outputs of a function, and the operation counts are reported. The graph
 //! builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the surface.
@@ -14,7 +15,8 @@
 //!
 //! # Operation counts, and where they can still fall
 //! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 541, mass matrix 331, gravity 78,
-//! Coriolis matrix 1431, base regressor 781, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds them).
+//! Coriolis matrix 1431, base regressor 781, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds
+//! them); kinematics: link poses 93, tip pose 92, tip Jacobian 92, `J̇ q̇` 216.
 //! The 7-DOF Panda: 657 / 454 / 105 / 2675 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
 //! (966 / 778 / 205 / 6453 / 1303) every function is below 0.6×. What brought them there: the products `ω_r,a ω_b`
 //! formed once per link and shared by `U = ω̇̂_r + ω̂ ω̂_r` (the next origin's acceleration `U p`, the
@@ -31,6 +33,7 @@
 pub(crate) mod builders;
 pub(crate) mod emit;
 pub mod graph;
+pub(crate) mod kinematics;
 
 use std::collections::BTreeMap;
 
@@ -50,7 +53,9 @@ use graph::{Graph, Id, Input, OpCount};
 pub struct CodegenOptions {
     /// The generated type's name (default: the robot's name in CamelCase).
     pub type_name: Option<String>,
-    /// Emit `no_std` code: `libm` for sin/cos/sqrt and no implementation of the std-only runtime trait.
+    /// Emit `no_std` code: `libm` for sin/cos/sqrt and no implementation of [`RobotModel`](symdyn_model::RobotModel);
+    /// the `no_std` [`RobotKinematics`](symdyn_model::RobotKinematics) is implemented, so the crate including the
+    /// code depends on `symdyn-model`.
     pub no_std: bool,
 }
 
@@ -64,7 +69,8 @@ pub struct Stats {
     /// Number of base parameters.
     pub base: usize,
     /// Per function name (`inverse_dynamics`, `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
-    /// `slotine_li_regressor`, `forward_dynamics`), its operation count.
+    /// `slotine_li_regressor`, `forward_dynamics`, `link_poses`, `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`),
+    /// its operation count.
     pub functions: BTreeMap<String, OpCount>,
     /// The largest constant left out of the code as negligible ([`NEGLIGIBLE`]); `None` when nothing was dropped.
     pub largest_dropped: Option<DroppedTerm>,
@@ -265,6 +271,9 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
         .collect();
     let qdd_out = builders::ldlt_solve(&mut g, &h, &rhs);
 
+    // Kinematics of the description's link frames and of the tip.
+    let kin = kinematics::chain_kinematics(&mut g, &chain, &robot.tool, &q_d);
+
     let arg = |name: &'static str, len: usize| Arg { name, len };
     let functions: Vec<Function> = vec![
         Function {
@@ -310,6 +319,38 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             doc: " The joint accelerations `q̈` for torques `tau`: `H q̈ = τ − h` solved by an unrolled LDLᵀ.".into(),
             args: vec![arg("q", n), arg("qd", n), arg("tau", n), arg("beta", b)],
             output: Output::Vector(qdd_out),
+        },
+        Function {
+            name: "link_poses",
+            doc: " Every link frame in the base frame, `T(0 ← F_j)(q)` as homogeneous 4 × 4 matrices (DH frame `j`, \
+                  URDF child link frame of joint `j`)."
+                .into(),
+            args: vec![arg("q", n)],
+            output: Output::Matrices(kin.link_poses),
+        },
+        Function {
+            name: "tip_pose",
+            doc: " The tip frame in the base frame, `T(0 ← tip)(q)` as a homogeneous 4 × 4 matrix: the last link frame \
+                  composed with the description's tool transform."
+                .into(),
+            args: vec![arg("q", n)],
+            output: Output::Matrix(kin.tip_pose),
+        },
+        Function {
+            name: "tip_jacobian",
+            doc: " The geometric Jacobian `J(q)` of the tip in the base frame: rows 0–2 the linear velocity of the tip \
+                  origin, rows 3–5 the angular velocity, per unit joint velocity."
+                .into(),
+            args: vec![arg("q", n)],
+            output: Output::Matrix(kin.tip_jacobian),
+        },
+        Function {
+            name: "tip_jacobian_dot_qd",
+            doc: " `J̇(q, q̇) q̇`: the tip's linear and angular acceleration at `q̈ = 0` (base frame), so that the tip \
+                  acceleration is `J q̈ + J̇ q̇`."
+                .into(),
+            args: vec![arg("q", n), arg("qd", n)],
+            output: Output::Vector(kin.tip_jacobian_dot_qd),
         },
     ];
     let functions = functions.into_iter().map(|f| factored(&mut g, f)).collect();
@@ -449,6 +490,17 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
             }
         }
     };
+    // The kinematics trait has no std-only part: implemented in no_std code too.
+    let kinematics_impl = quote! {
+        impl symdyn_model::RobotKinematics<#nl> for #ty {
+            fn link_poses(&self, q: &[f64; #nl]) -> [[[f64; 4]; 4]; #nl] { #ty::link_poses(q) }
+            fn tip_pose(&self, q: &[f64; #nl]) -> [[f64; 4]; 4] { #ty::tip_pose(q) }
+            fn tip_jacobian(&self, q: &[f64; #nl]) -> [[f64; #nl]; 6] { #ty::tip_jacobian(q) }
+            fn tip_jacobian_dot_qd(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; 6] {
+                #ty::tip_jacobian_dot_qd(q, qd)
+            }
+        }
+    };
     let tokens = quote! {
         #[doc = #doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -489,6 +541,8 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
         }
 
         #trait_impl
+
+        #kinematics_impl
     };
     Ok(Generated { tokens, stats, type_name })
 }
