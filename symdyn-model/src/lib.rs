@@ -9,13 +9,17 @@
 //! `N` is the number of joints, `B` the number of base parameters; both are const generics, so implementations work
 //! on fixed-size arrays and allocate nothing.
 //!
+//! [`RobotDerivatives`] extends it with the partial derivatives of the inverse and forward dynamics.
+//!
 //! Beside the trait, the motion [`Phase`]s of a path and the [`TermKind`]s of the torque, with the one rule of
 //! which phases a kind of term acts in ([`TermKind::phases`]); the `serde` feature derives their serialization.
 
 #![no_std]
 
+mod derivatives;
 mod phase;
 
+pub use derivatives::RobotDerivatives;
 pub use phase::{Phase, TermKind};
 
 /// `sign(x)` with `sign(0) = 0` (unlike `f64::signum`, which gives 1 at +0): the Coulomb term of every model, the

@@ -12,6 +12,8 @@ pub enum Output {
     Vector(Vec<Id>),
     /// `[[f64; C]; R]`, row-major.
     Matrix(Vec<Vec<Id>>),
+    /// A tuple of matrices `([[f64; C]; R], …)`, each row-major.
+    Matrices(Vec<Vec<Vec<Id>>>),
 }
 
 impl Output {
@@ -20,6 +22,7 @@ impl Output {
         match self {
             Output::Vector(v) => v.clone(),
             Output::Matrix(m) => m.iter().flatten().copied().collect(),
+            Output::Matrices(ms) => ms.iter().flatten().flatten().copied().collect(),
         }
     }
 }
@@ -170,17 +173,22 @@ pub fn function(graph: &Graph, f: &Function, math: MathLib) -> TokenStream {
         lets.push(quote!(r[#index] = #expr;));
         names.insert(id, quote!(r[#index]));
     }
+    let matrix = |m: &[Vec<Id>]| {
+        let rows = m.iter().map(|row| {
+            let items = row.iter().map(|id| names[id].clone());
+            quote!([#(#items),*])
+        });
+        quote!([#(#rows),*])
+    };
     let result = match &f.output {
         Output::Vector(v) => {
             let items = v.iter().map(|id| names[id].clone());
             quote!([#(#items),*])
         }
-        Output::Matrix(m) => {
-            let rows = m.iter().map(|row| {
-                let items = row.iter().map(|id| names[id].clone());
-                quote!([#(#items),*])
-            });
-            quote!([#(#rows),*])
+        Output::Matrix(m) => matrix(m),
+        Output::Matrices(ms) => {
+            let items = ms.iter().map(|m| matrix(m));
+            quote!((#(#items),*))
         }
     };
     let name = format_ident!("{}", f.name);
@@ -195,10 +203,10 @@ pub fn function(graph: &Graph, f: &Function, math: MathLib) -> TokenStream {
             let len = Literal::usize_unsuffixed(v.len());
             quote!([f64; #len])
         }
-        Output::Matrix(m) => {
-            let rows = Literal::usize_unsuffixed(m.len());
-            let cols = Literal::usize_unsuffixed(m.first().map_or(0, Vec::len));
-            quote!([[f64; #cols]; #rows])
+        Output::Matrix(m) => matrix_type(m),
+        Output::Matrices(ms) => {
+            let items = ms.iter().map(|m| matrix_type(m));
+            quote!((#(#items),*))
         }
     };
     let registers = Literal::usize_unsuffixed(registers.max(1));
@@ -212,6 +220,13 @@ pub fn function(graph: &Graph, f: &Function, math: MathLib) -> TokenStream {
             #result
         }
     }
+}
+
+/// `[[f64; C]; R]` of a matrix of nodes.
+fn matrix_type(m: &[Vec<Id>]) -> TokenStream {
+    let rows = Literal::usize_unsuffixed(m.len());
+    let cols = Literal::usize_unsuffixed(m.first().map_or(0, Vec::len));
+    quote!([[f64; #cols]; #rows])
 }
 
 /// The operands of a node.

@@ -23,6 +23,7 @@
 //! products) would help every function.
 
 pub(crate) mod builders;
+pub(crate) mod derivatives;
 pub(crate) mod emit;
 pub mod graph;
 
@@ -58,7 +59,8 @@ pub struct Stats {
     /// Number of base parameters.
     pub base: usize,
     /// Per function name (`inverse_dynamics`, `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
-    /// `slotine_li_regressor`, `forward_dynamics`), its operation count.
+    /// `slotine_li_regressor`, `forward_dynamics`, `inverse_dynamics_derivatives`, `forward_dynamics_derivatives`),
+    /// its operation count.
     pub functions: BTreeMap<String, OpCount>,
     /// The largest constant left out of the code as negligible ([`NEGLIGIBLE`]); `None` when nothing was dropped.
     pub largest_dropped: Option<DroppedTerm>,
@@ -247,6 +249,14 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
         .collect();
     let qdd_out = builders::ldlt_solve(&mut g, &h, &rhs);
 
+    // Derivatives of the inverse dynamics (at the input q̈) and of the forward dynamics (at q̈ = FD(q, q̇, τ)).
+    let (dtau_dq, dtau_dqd) =
+        derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, &q_dd, gravity);
+    let (fd_dtau_dq, fd_dtau_dqd) =
+        derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, &qdd_out, gravity);
+    let hinv = derivatives::inverse_inertia(&mut g, &h);
+    let (dqdd_dq, dqdd_dqd) = derivatives::forward_dynamics_derivatives(&mut g, &hinv, &fd_dtau_dq, &fd_dtau_dqd);
+
     let arg = |name: &'static str, len: usize| Arg { name, len };
     let functions = vec![
         Function {
@@ -293,9 +303,34 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             args: vec![arg("q", n), arg("qd", n), arg("tau", n), arg("beta", b)],
             output: Output::Vector(qdd_out),
         },
+        Function {
+            name: "inverse_dynamics_derivatives",
+            doc: INVERSE_DYNAMICS_DERIVATIVES_DOC.into(),
+            args: vec![arg("q", n), arg("qd", n), arg("qdd", n), arg("beta", b)],
+            output: Output::Matrices(vec![dtau_dq, dtau_dqd]),
+        },
+        Function {
+            name: "forward_dynamics_derivatives",
+            doc: FORWARD_DYNAMICS_DERIVATIVES_DOC.into(),
+            args: vec![arg("q", n), arg("qd", n), arg("tau", n), arg("beta", b)],
+            output: Output::Matrices(vec![dqdd_dq, dqdd_dqd, hinv]),
+        },
     ];
     Ok(Built { graph: g, functions, model, grouping, largest_dropped })
 }
+
+/// The doc comment of the generated `inverse_dynamics_derivatives`.
+const INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = " The partial derivatives `(∂τ/∂q, ∂τ/∂q̇)` of the inverse dynamics \
+     (drive terms included), entry `[i][j] = ∂τ_i/∂x_j`; `∂τ/∂q̈` is the mass matrix.\n\n The Coulomb term \
+     `Fc sign(q̇)` is differentiated as the exact sign: it adds nothing to `∂τ/∂q̇` (where `q̇_j = 0` the torque \
+     jumps and has no derivative; the value returned there is the same, without the jump).";
+
+/// The doc comment of the generated `forward_dynamics_derivatives`.
+const FORWARD_DYNAMICS_DERIVATIVES_DOC: &str = " The partial derivatives `(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ)` of the forward \
+     dynamics `q̈ = FD(q, q̇, τ)`, entry `[i][j] = ∂q̈_i/∂x_j`: `∂q̈/∂x = −H⁻¹ ∂τ/∂x` at that `q̈` and \
+     `∂q̈/∂τ = H⁻¹`.\n\n The Coulomb term `Fc sign(q̇)` is differentiated as the exact sign: it adds nothing to \
+     `∂q̈/∂q̇` (where `q̇_j = 0` the acceleration jumps and has no derivative; the value returned there is the \
+     same, without the jump).";
 
 /// Below this magnitude relative to its scale, a constant of the joint-frame chain is dropped from the generated code:
 /// a rotation entry relative to 1 (the length of the rows it belongs to), a translation component relative to the
@@ -408,6 +443,19 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
                 fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; #bl]> {
                     let pi: &[f64; #pl] = pi.try_into().ok()?;
                     Some(#ty::base_parameters(pi))
+                }
+            }
+
+            impl symdyn_model::RobotDerivatives<#nl, #bl> for #ty {
+                fn inverse_dynamics_derivatives(
+                    &self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl],
+                ) -> ([[f64; #nl]; #nl], [[f64; #nl]; #nl]) {
+                    #ty::inverse_dynamics_derivatives(q, qd, qdd, beta)
+                }
+                fn forward_dynamics_derivatives(
+                    &self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl],
+                ) -> ([[f64; #nl]; #nl], [[f64; #nl]; #nl], [[f64; #nl]; #nl]) {
+                    #ty::forward_dynamics_derivatives(q, qd, tau, beta)
                 }
             }
         }
