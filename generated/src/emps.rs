@@ -139,6 +139,37 @@ impl Emps {
         r[0] = r[0] * r[1];
         [r[0]]
     }
+    /** The partial derivatives `(∂τ/∂q, ∂τ/∂q̇)` of the inverse dynamics (drive terms included), entry `[i][j] = ∂τ_i/∂x_j`; `∂τ/∂q̈` is the mass matrix.
+
+ The Coulomb term `Fc sign(q̇)` is differentiated as the exact sign: it adds nothing to `∂τ/∂q̇` (where `q̇_j = 0` the torque jumps and has no derivative; the value returned there is the same, without the jump).*/
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn inverse_dynamics_derivatives(
+        q: &[f64; 1],
+        qd: &[f64; 1],
+        qdd: &[f64; 1],
+        beta: &[f64; 4],
+    ) -> ([[f64; 1]; 1], [[f64; 1]; 1]) {
+        let mut r = [0.0_f64; 1];
+        ([[0.0]], [[beta[1]]])
+    }
+    /** The partial derivatives `(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ)` of the forward dynamics `q̈ = FD(q, q̇, τ)`, entry `[i][j] = ∂q̈_i/∂x_j`: `∂q̈/∂x = −H⁻¹ ∂τ/∂x` at that `q̈` and `∂q̈/∂τ = H⁻¹`.
+
+ The Coulomb term `Fc sign(q̇)` is differentiated as the exact sign: it adds nothing to `∂q̈/∂q̇` (where `q̇_j = 0` the acceleration jumps and has no derivative; the value returned there is the same, without the jump).*/
+    #[allow(unused_variables, unused_mut, clippy::all)]
+    #[inline]
+    pub fn forward_dynamics_derivatives(
+        q: &[f64; 1],
+        qd: &[f64; 1],
+        tau: &[f64; 1],
+        beta: &[f64; 4],
+    ) -> ([[f64; 1]; 1], [[f64; 1]; 1], [[f64; 1]; 1]) {
+        let mut r = [0.0_f64; 2];
+        r[0] = 1.0 / beta[0];
+        r[1] = beta[1] * r[0];
+        r[1] = -r[1];
+        ([[0.0]], [[r[1]]], [[r[0]]])
+    }
     /// `sign(x)` with `sign(0) = 0` (the Coulomb friction's velocity dependence).
     #[inline]
     #[allow(dead_code)]
@@ -218,5 +249,25 @@ impl symdyn_model::RobotModel<1, 4> for Emps {
     fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; 4]> {
         let pi: &[f64; 13] = pi.try_into().ok()?;
         Some(Emps::base_parameters(pi))
+    }
+}
+impl symdyn_model::RobotDerivatives<1, 4> for Emps {
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; 1],
+        qd: &[f64; 1],
+        qdd: &[f64; 1],
+        beta: &[f64; 4],
+    ) -> ([[f64; 1]; 1], [[f64; 1]; 1]) {
+        Emps::inverse_dynamics_derivatives(q, qd, qdd, beta)
+    }
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; 1],
+        qd: &[f64; 1],
+        tau: &[f64; 1],
+        beta: &[f64; 4],
+    ) -> ([[f64; 1]; 1], [[f64; 1]; 1], [[f64; 1]; 1]) {
+        Emps::forward_dynamics_derivatives(q, qd, tau, beta)
     }
 }
