@@ -84,8 +84,7 @@ fn check<M: RobotDerivatives<N, B>, const N: usize, const B: usize>(model: &M, n
         let want = central_difference(&tau, |x| model.forward_dynamics(&q, &qd, x, &beta));
         assert_close(ftau.as_flattened(), &want, TOL_DIFFERENCE, || at("∂q̈/∂τ vs central differences"));
         let h = model.mass_matrix(&q, &beta);
-        let product: Vec<f64> =
-            (0..N * N).map(|e| (0..N).map(|l| ftau[e / N][l] * h[l][e % N]).sum()).collect();
+        let product: Vec<f64> = (0..N * N).map(|e| (0..N).map(|l| ftau[e / N][l] * h[l][e % N]).sum()).collect();
         let identity: Vec<f64> = (0..N * N).map(|e| if e / N == e % N { 1.0 } else { 0.0 }).collect();
         assert_close(&product, &identity, TOL, || at("∂q̈/∂τ · H vs I"));
 

@@ -258,7 +258,7 @@ impl symdyn_model::RobotDerivatives<1, 4> for Emps {
         qd: &[f64; 1],
         qdd: &[f64; 1],
         beta: &[f64; 4],
-    ) -> ([[f64; 1]; 1], [[f64; 1]; 1]) {
+    ) -> (symdyn_model::DerivativeMatrix<1>, symdyn_model::DerivativeMatrix<1>) {
         Emps::inverse_dynamics_derivatives(q, qd, qdd, beta)
     }
     fn forward_dynamics_derivatives(
@@ -267,7 +267,11 @@ impl symdyn_model::RobotDerivatives<1, 4> for Emps {
         qd: &[f64; 1],
         tau: &[f64; 1],
         beta: &[f64; 4],
-    ) -> ([[f64; 1]; 1], [[f64; 1]; 1], [[f64; 1]; 1]) {
+    ) -> (
+        symdyn_model::DerivativeMatrix<1>,
+        symdyn_model::DerivativeMatrix<1>,
+        symdyn_model::DerivativeMatrix<1>,
+    ) {
         Emps::forward_dynamics_derivatives(q, qd, tau, beta)
     }
 }

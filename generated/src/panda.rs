@@ -27001,7 +27001,7 @@ impl symdyn_model::RobotDerivatives<7, 62> for Panda {
         qd: &[f64; 7],
         qdd: &[f64; 7],
         beta: &[f64; 62],
-    ) -> ([[f64; 7]; 7], [[f64; 7]; 7]) {
+    ) -> (symdyn_model::DerivativeMatrix<7>, symdyn_model::DerivativeMatrix<7>) {
         Panda::inverse_dynamics_derivatives(q, qd, qdd, beta)
     }
     fn forward_dynamics_derivatives(
@@ -27010,7 +27010,11 @@ impl symdyn_model::RobotDerivatives<7, 62> for Panda {
         qd: &[f64; 7],
         tau: &[f64; 7],
         beta: &[f64; 62],
-    ) -> ([[f64; 7]; 7], [[f64; 7]; 7], [[f64; 7]; 7]) {
+    ) -> (
+        symdyn_model::DerivativeMatrix<7>,
+        symdyn_model::DerivativeMatrix<7>,
+        symdyn_model::DerivativeMatrix<7>,
+    ) {
         Panda::forward_dynamics_derivatives(q, qd, tau, beta)
     }
 }

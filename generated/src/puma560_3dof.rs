@@ -3158,7 +3158,7 @@ impl symdyn_model::RobotDerivatives<3, 25> for Puma5603Dof {
         qd: &[f64; 3],
         qdd: &[f64; 3],
         beta: &[f64; 25],
-    ) -> ([[f64; 3]; 3], [[f64; 3]; 3]) {
+    ) -> (symdyn_model::DerivativeMatrix<3>, symdyn_model::DerivativeMatrix<3>) {
         Puma5603Dof::inverse_dynamics_derivatives(q, qd, qdd, beta)
     }
     fn forward_dynamics_derivatives(
@@ -3167,7 +3167,11 @@ impl symdyn_model::RobotDerivatives<3, 25> for Puma5603Dof {
         qd: &[f64; 3],
         tau: &[f64; 3],
         beta: &[f64; 25],
-    ) -> ([[f64; 3]; 3], [[f64; 3]; 3], [[f64; 3]; 3]) {
+    ) -> (
+        symdyn_model::DerivativeMatrix<3>,
+        symdyn_model::DerivativeMatrix<3>,
+        symdyn_model::DerivativeMatrix<3>,
+    ) {
         Puma5603Dof::forward_dynamics_derivatives(q, qd, tau, beta)
     }
 }

@@ -16368,7 +16368,7 @@ impl symdyn_model::RobotDerivatives<6, 52> for Puma560 {
         qd: &[f64; 6],
         qdd: &[f64; 6],
         beta: &[f64; 52],
-    ) -> ([[f64; 6]; 6], [[f64; 6]; 6]) {
+    ) -> (symdyn_model::DerivativeMatrix<6>, symdyn_model::DerivativeMatrix<6>) {
         Puma560::inverse_dynamics_derivatives(q, qd, qdd, beta)
     }
     fn forward_dynamics_derivatives(
@@ -16377,7 +16377,11 @@ impl symdyn_model::RobotDerivatives<6, 52> for Puma560 {
         qd: &[f64; 6],
         tau: &[f64; 6],
         beta: &[f64; 52],
-    ) -> ([[f64; 6]; 6], [[f64; 6]; 6], [[f64; 6]; 6]) {
+    ) -> (
+        symdyn_model::DerivativeMatrix<6>,
+        symdyn_model::DerivativeMatrix<6>,
+        symdyn_model::DerivativeMatrix<6>,
+    ) {
         Puma560::forward_dynamics_derivatives(q, qd, tau, beta)
     }
 }

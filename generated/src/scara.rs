@@ -1649,7 +1649,7 @@ impl symdyn_model::RobotDerivatives<4, 15> for Scara {
         qd: &[f64; 4],
         qdd: &[f64; 4],
         beta: &[f64; 15],
-    ) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+    ) -> (symdyn_model::DerivativeMatrix<4>, symdyn_model::DerivativeMatrix<4>) {
         Scara::inverse_dynamics_derivatives(q, qd, qdd, beta)
     }
     fn forward_dynamics_derivatives(
@@ -1658,7 +1658,11 @@ impl symdyn_model::RobotDerivatives<4, 15> for Scara {
         qd: &[f64; 4],
         tau: &[f64; 4],
         beta: &[f64; 15],
-    ) -> ([[f64; 4]; 4], [[f64; 4]; 4], [[f64; 4]; 4]) {
+    ) -> (
+        symdyn_model::DerivativeMatrix<4>,
+        symdyn_model::DerivativeMatrix<4>,
+        symdyn_model::DerivativeMatrix<4>,
+    ) {
         Scara::forward_dynamics_derivatives(q, qd, tau, beta)
     }
 }

@@ -3,6 +3,9 @@
 
 use crate::RobotModel;
 
+/// An `N × N` matrix of partial derivatives, row-major: `m[i][j] = ∂y_i/∂x_j`.
+pub type DerivativeMatrix<const N: usize> = [[f64; N]; N];
+
 /// The analytic partial derivatives of a [`RobotModel`]'s inverse and forward dynamics (drive terms included).
 ///
 /// Entry `[i][j]` of every matrix is `∂y_i/∂x_j`. The Coulomb term `Fc sign(q̇)` is differentiated as the exact
@@ -16,7 +19,7 @@ pub trait RobotDerivatives<const N: usize, const B: usize>: RobotModel<N, B> {
         qd: &[f64; N],
         qdd: &[f64; N],
         beta: &[f64; B],
-    ) -> ([[f64; N]; N], [[f64; N]; N]);
+    ) -> (DerivativeMatrix<N>, DerivativeMatrix<N>);
     /// `(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ)` of the forward dynamics `q̈ = FD(q, q̇, τ)`: `∂q̈/∂x = −H⁻¹ ∂τ/∂x` at that `q̈`, and
     /// `∂q̈/∂τ = H⁻¹`.
     fn forward_dynamics_derivatives(
@@ -25,5 +28,5 @@ pub trait RobotDerivatives<const N: usize, const B: usize>: RobotModel<N, B> {
         qd: &[f64; N],
         tau: &[f64; N],
         beta: &[f64; B],
-    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]);
+    ) -> (DerivativeMatrix<N>, DerivativeMatrix<N>, DerivativeMatrix<N>);
 }

@@ -19,7 +19,7 @@
 mod derivatives;
 mod phase;
 
-pub use derivatives::RobotDerivatives;
+pub use derivatives::{DerivativeMatrix, RobotDerivatives};
 pub use phase::{Phase, TermKind};
 
 /// `sign(x)` with `sign(0) = 0` (unlike `f64::signum`, which gives 1 at +0): the Coulomb term of every model, the

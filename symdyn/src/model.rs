@@ -2,4 +2,4 @@
 //! crate (no dependencies, `no_std`), so that code running a model never depends on the symbolic engine; and
 //! `RobotDerivatives`, the partial derivatives of its inverse and forward dynamics.
 
-pub use symdyn_model::{RobotDerivatives, RobotModel};
+pub use symdyn_model::{DerivativeMatrix, RobotDerivatives, RobotModel};

@@ -49,7 +49,8 @@ fn central_difference(x: &[f64], rows: usize, at: impl Fn(&[f64]) -> Vec<f64>) -
 fn state(robot: &Robot, rng: &mut rand_chacha::ChaCha8Rng) -> [Vec<f64>; 3] {
     let [q, mut qd, _, qdd] = random_state(robot, rng);
     for (v, joint) in qd.iter_mut().zip(&robot.joints) {
-        let limit = if joint.limits.velocity.is_finite() && joint.limits.velocity > 0.0 { joint.limits.velocity } else { 1.0 };
+        let limit =
+            if joint.limits.velocity.is_finite() && joint.limits.velocity > 0.0 { joint.limits.velocity } else { 1.0 };
         if v.abs() < 0.1 * limit {
             *v = if *v < 0.0 { -0.1 * limit } else { 0.1 * limit };
         }

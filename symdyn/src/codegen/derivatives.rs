@@ -6,7 +6,12 @@
 //! the forward dynamics, solved for the identity's columns (the graph shares the factorization).
 //!
 //! The Coulomb term `Fc sign(q̇)` is differentiated as the exact sign: its derivative is 0 wherever `q̇_j ≠ 0`
-//! (at `q̇_j = 0` the torque jumps and no derivative exists; the functions return the one-sided value 0 there too).
+//! (at `q̇_j = 0` the torque jumps and no derivative exists; the functions return the same expression there).
+//!
+//! `∂τ/∂q` and `∂τ/∂q̇` are the graph's forward-mode derivatives of the Newton–Euler inverse dynamics, one pass per
+//! joint: folding keeps only the links a joint moves in the forward recursion (those from it on), and hash-consing
+//! shares what the passes have in common (the kinematics, and the rotation's derivative, which is the rotated vector
+//! turned by a quarter turn).
 
 use super::builders::{self, JointMotion, JointSignals, LinkParameters};
 use super::graph::{Graph, Id, Input, Node};

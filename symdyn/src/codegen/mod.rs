@@ -21,6 +21,15 @@
 //! column through the backward recursion separately — projecting each link's wrench regressor once per (joint, link)
 //! pair would share the transport; a factoring pass over the graph (`a·b + a·c → a·(b + c)` for single-use
 //! products) would help every function.
+//!
+//! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 3476 (5.8× the
+//! inverse dynamics) and `forward_dynamics_derivatives` 5177 for the PUMA 560; 6525 (9.0×) and 9067 for the 7-DOF
+//! Panda-geometry arm (728). They are forward-mode derivatives of the Newton–Euler graph, one pass per joint; the
+//! pass for `q_j` touches only the links from `j` on in the forward recursion but carries its wrench back through
+//! every joint. The spatial Slotine–Li form differentiated the same way costs more (5144 for the PUMA 560). Not
+//! yet taken: the analytic recursion of Carpentier & Mansard (2018), whose `O(n²)` part is one dot product of
+//! 6-vectors per (joint, joint) pair, in a common frame (it needs the world-frame inertias and a composite of the
+//! 6 × 6 velocity-dependent maps, which cost more than the local-frame recursion in this graph unless shared).
 
 pub(crate) mod builders;
 pub(crate) mod derivatives;
@@ -449,12 +458,12 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
             impl symdyn_model::RobotDerivatives<#nl, #bl> for #ty {
                 fn inverse_dynamics_derivatives(
                     &self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl],
-                ) -> ([[f64; #nl]; #nl], [[f64; #nl]; #nl]) {
+                ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
                     #ty::inverse_dynamics_derivatives(q, qd, qdd, beta)
                 }
                 fn forward_dynamics_derivatives(
                     &self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl],
-                ) -> ([[f64; #nl]; #nl], [[f64; #nl]; #nl], [[f64; #nl]; #nl]) {
+                ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
                     #ty::forward_dynamics_derivatives(q, qd, tau, beta)
                 }
             }
