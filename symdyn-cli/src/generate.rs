@@ -69,9 +69,9 @@ pub fn run(args: &GenArgs, out: &mut impl Write) -> Result<()> {
         } else {
             let s = &generated.stats;
             writeln!(out, "{}: {} joints, {} base parameters", s.robot, s.dof, s.base)?;
-            writeln!(out, "{:<22} {:>8} {:>8} {:>8}", "function", "add", "mul", "total")?;
+            writeln!(out, "{:<28} {:>8} {:>8} {:>8}", "function", "add", "mul", "total")?;
             for (name, c) in &s.functions {
-                writeln!(out, "{:<22} {:>8} {:>8} {:>8}", name, c.add, c.mul, c.total)?;
+                writeln!(out, "{:<28} {:>8} {:>8} {:>8}", name, c.add, c.mul, c.total)?;
             }
             match &s.largest_dropped {
                 Some(d) => writeln!(

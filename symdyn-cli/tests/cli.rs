@@ -293,8 +293,10 @@ fn gen_stats_json_has_exactly_the_documented_shape() {
         [
             "coriolis_matrix",
             "forward_dynamics",
+            "forward_dynamics_derivatives",
             "gravity_torques",
             "inverse_dynamics",
+            "inverse_dynamics_derivatives",
             "mass_matrix",
             "slotine_li_regressor"
         ]
