@@ -14,6 +14,8 @@ pub enum Output {
     Matrix(Vec<Vec<Id>>),
     /// `[[[f64; C]; R]; K]`: `K` matrices, each row-major.
     Matrices(Vec<Vec<Vec<Id>>>),
+    /// A tuple of matrices `([[f64; C]; R], …)`, each row-major, of any shapes.
+    Tuple(Vec<Vec<Vec<Id>>>),
 }
 
 impl Output {
@@ -22,7 +24,21 @@ impl Output {
         match self {
             Output::Vector(v) => v.clone(),
             Output::Matrix(m) => m.iter().flatten().copied().collect(),
-            Output::Matrices(ms) => ms.iter().flatten().flatten().copied().collect(),
+            Output::Matrices(ms) | Output::Tuple(ms) => ms.iter().flatten().flatten().copied().collect(),
+        }
+    }
+
+    /// The same shape with the nodes replaced, in the order of [`Output::nodes`].
+    pub fn with_nodes(&self, nodes: &[Id]) -> Output {
+        let mut next = nodes.iter().copied();
+        let mut take = |m: &[Vec<Id>]| -> Vec<Vec<Id>> {
+            m.iter().map(|row| row.iter().map(|_| next.next().expect("as many nodes as the output")).collect()).collect()
+        };
+        match self {
+            Output::Vector(v) => Output::Vector(take(std::slice::from_ref(v)).remove(0)),
+            Output::Matrix(m) => Output::Matrix(take(m)),
+            Output::Matrices(ms) => Output::Matrices(ms.iter().map(|m| take(m)).collect()),
+            Output::Tuple(ms) => Output::Tuple(ms.iter().map(|m| take(m)).collect()),
         }
     }
 }
@@ -190,6 +206,10 @@ pub fn function(graph: &Graph, f: &Function, math: MathLib) -> TokenStream {
             let items = ms.iter().map(|m| matrix(m));
             quote!([#(#items),*])
         }
+        Output::Tuple(ms) => {
+            let items = ms.iter().map(|m| matrix(m));
+            quote!((#(#items),*))
+        }
     };
     let name = format_ident!("{}", f.name);
     let doc = &f.doc;
@@ -203,10 +223,10 @@ pub fn function(graph: &Graph, f: &Function, math: MathLib) -> TokenStream {
             let len = Literal::usize_unsuffixed(v.len());
             quote!([f64; #len])
         }
-        Output::Matrix(m) => {
-            let rows = Literal::usize_unsuffixed(m.len());
-            let cols = Literal::usize_unsuffixed(m.first().map_or(0, Vec::len));
-            quote!([[f64; #cols]; #rows])
+        Output::Matrix(m) => matrix_type(m),
+        Output::Tuple(ms) => {
+            let items = ms.iter().map(|m| matrix_type(m));
+            quote!((#(#items),*))
         }
         Output::Matrices(ms) => {
             let count = Literal::usize_unsuffixed(ms.len());
@@ -226,6 +246,13 @@ pub fn function(graph: &Graph, f: &Function, math: MathLib) -> TokenStream {
             #result
         }
     }
+}
+
+/// `[[f64; C]; R]` of a matrix of nodes.
+fn matrix_type(m: &[Vec<Id>]) -> TokenStream {
+    let rows = Literal::usize_unsuffixed(m.len());
+    let cols = Literal::usize_unsuffixed(m.first().map_or(0, Vec::len));
+    quote!([[f64; #cols]; #rows])
 }
 
 /// The operands of a node.

@@ -29,8 +29,18 @@
 //! 2021) would cut the per-(column, link) wrenches; the inverse dynamics could use trigonometric identities the
 //! graph cannot see: `sin² + cos² = 1` where a rotated vector's length is known (the second link's `ω`), and
 //! `sin(q₂ + q₃)` (not counted) for what crosses two parallel joints unchanged.
+//!
+//! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 3476 (5.8× the
+//! inverse dynamics) and `forward_dynamics_derivatives` 5177 for the PUMA 560; 6525 (9.0×) and 9067 for the 7-DOF
+//! Panda-geometry arm (728). They are forward-mode derivatives of the Newton–Euler graph, one pass per joint; the
+//! pass for `q_j` touches only the links from `j` on in the forward recursion but carries its wrench back through
+//! every joint. The spatial Slotine–Li form differentiated the same way costs more (5144 for the PUMA 560). Not
+//! yet taken: the analytic recursion of Carpentier & Mansard (2018), whose `O(n²)` part is one dot product of
+//! 6-vectors per (joint, joint) pair, in a common frame (it needs the world-frame inertias and a composite of the
+//! 6 × 6 velocity-dependent maps, which cost more than the local-frame recursion in this graph unless shared).
 
 pub(crate) mod builders;
+pub(crate) mod derivatives;
 pub(crate) mod emit;
 pub mod graph;
 pub(crate) mod kinematics;
@@ -69,8 +79,8 @@ pub struct Stats {
     /// Number of base parameters.
     pub base: usize,
     /// Per function name (`inverse_dynamics`, `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
-    /// `slotine_li_regressor`, `forward_dynamics`, `link_poses`, `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`),
-    /// its operation count.
+    /// `slotine_li_regressor`, `forward_dynamics`, `link_poses`, `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`,
+    /// `inverse_dynamics_derivatives`, `forward_dynamics_derivatives`), its operation count.
     pub functions: BTreeMap<String, OpCount>,
     /// The largest constant left out of the code as negligible ([`NEGLIGIBLE`]); `None` when nothing was dropped.
     pub largest_dropped: Option<DroppedTerm>,
@@ -273,6 +283,13 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
 
     // Kinematics of the description's link frames and of the tip.
     let kin = kinematics::chain_kinematics(&mut g, &chain, &robot.tool, &q_d);
+    // Derivatives of the inverse dynamics (at the input q̈) and of the forward dynamics (at q̈ = FD(q, q̇, τ)).
+    let (dtau_dq, dtau_dqd) =
+        derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, &q_dd, gravity);
+    let (fd_dtau_dq, fd_dtau_dqd) =
+        derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, &qdd_out, gravity);
+    let hinv = derivatives::inverse_inertia(&mut g, &h);
+    let (dqdd_dq, dqdd_dqd) = derivatives::forward_dynamics_derivatives(&mut g, &hinv, &fd_dtau_dq, &fd_dtau_dqd);
 
     let arg = |name: &'static str, len: usize| Arg { name, len };
     let functions: Vec<Function> = vec![
@@ -352,6 +369,18 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
             args: vec![arg("q", n), arg("qd", n)],
             output: Output::Vector(kin.tip_jacobian_dot_qd),
         },
+        Function {
+            name: "inverse_dynamics_derivatives",
+            doc: INVERSE_DYNAMICS_DERIVATIVES_DOC.into(),
+            args: vec![arg("q", n), arg("qd", n), arg("qdd", n), arg("beta", b)],
+            output: Output::Tuple(vec![dtau_dq, dtau_dqd]),
+        },
+        Function {
+            name: "forward_dynamics_derivatives",
+            doc: FORWARD_DYNAMICS_DERIVATIVES_DOC.into(),
+            args: vec![arg("q", n), arg("qd", n), arg("tau", n), arg("beta", b)],
+            output: Output::Tuple(vec![dqdd_dq, dqdd_dqd, hinv]),
+        },
     ];
     let functions = functions.into_iter().map(|f| factored(&mut g, f)).collect();
     Ok(Built { graph: g, functions, model, grouping, largest_dropped })
@@ -360,20 +389,23 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
 /// `f` with common factors taken out of its sums ([`Graph::factor`], over the function's own nodes, so that what
 /// another function shares does not count as shared).
 fn factored(g: &mut Graph, mut f: Function) -> Function {
-    f.output = match f.output {
-        Output::Vector(v) => Output::Vector(g.factor(&v)),
-        Output::Matrix(m) => {
-            let cols = m.first().map_or(0, Vec::len);
-            if cols == 0 {
-                Output::Matrix(m)
-            } else {
-                let flat = g.factor(&m.concat());
-                Output::Matrix(flat.chunks(cols).map(<[Id]>::to_vec).collect())
-            }
-        }
-    };
+    let factored = g.factor(&f.output.nodes());
+    f.output = f.output.with_nodes(&factored);
     f
 }
+
+/// The doc comment of the generated `inverse_dynamics_derivatives`.
+const INVERSE_DYNAMICS_DERIVATIVES_DOC: &str = " The partial derivatives `(∂τ/∂q, ∂τ/∂q̇)` of the inverse dynamics \
+     (drive terms included), entry `[i][j] = ∂τ_i/∂x_j`; `∂τ/∂q̈` is the mass matrix.\n\n The Coulomb term \
+     `Fc sign(q̇)` is differentiated as the exact sign: it adds nothing to `∂τ/∂q̇` (where `q̇_j = 0` the torque \
+     jumps and has no derivative; the value returned there is the same, without the jump).";
+
+/// The doc comment of the generated `forward_dynamics_derivatives`.
+const FORWARD_DYNAMICS_DERIVATIVES_DOC: &str = " The partial derivatives `(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ)` of the forward \
+     dynamics `q̈ = FD(q, q̇, τ)`, entry `[i][j] = ∂q̈_i/∂x_j`: `∂q̈/∂x = −H⁻¹ ∂τ/∂x` at that `q̈` and \
+     `∂q̈/∂τ = H⁻¹`.\n\n The Coulomb term `Fc sign(q̇)` is differentiated as the exact sign: it adds nothing to \
+     `∂q̈/∂q̇` (where `q̇_j = 0` the acceleration jumps and has no derivative; the value returned there is the \
+     same, without the jump).";
 
 /// Below this magnitude relative to its scale, a constant of the joint-frame chain is dropped from the generated code:
 /// a rotation entry relative to 1 (the length of the rows it belongs to), a translation component relative to the
@@ -486,6 +518,19 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
                 fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; #bl]> {
                     let pi: &[f64; #pl] = pi.try_into().ok()?;
                     Some(#ty::base_parameters(pi))
+                }
+            }
+
+            impl symdyn_model::RobotDerivatives<#nl, #bl> for #ty {
+                fn inverse_dynamics_derivatives(
+                    &self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl],
+                ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
+                    #ty::inverse_dynamics_derivatives(q, qd, qdd, beta)
+                }
+                fn forward_dynamics_derivatives(
+                    &self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl],
+                ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
+                    #ty::forward_dynamics_derivatives(q, qd, tau, beta)
                 }
             }
         }
