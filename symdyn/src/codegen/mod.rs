@@ -292,7 +292,8 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     let (dqdd_dq, dqdd_dqd) = derivatives::forward_dynamics_derivatives(&mut g, &hinv, &fd_dtau_dq, &fd_dtau_dqd);
 
     let arg = |name: &'static str, len: usize| Arg { name, len };
-    let functions: Vec<Function> = vec![
+    let functions: Vec<Function> =
+        vec![
         Function {
             name: "mass_matrix",
             doc: " The inertia matrix `H(q)` (armature on the diagonal) for base parameters `beta`.".into(),
