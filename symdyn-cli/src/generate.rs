@@ -30,7 +30,7 @@ pub struct GenArgs {
     /// The generated type's name (default: the robot's name in CamelCase).
     #[arg(long, value_name = "NAME")]
     pub type_name: Option<String>,
-    /// Emit no_std code (libm for sin/cos/sqrt; RobotKinematics implemented, RobotModel not).
+    /// Emit no_std code (libm for sin/cos/sqrt; the runtime traits of symdyn-model implemented as in std code).
     #[arg(long)]
     pub no_std: bool,
 }

@@ -7,7 +7,7 @@
 //! robot_model!(Puma560, "robots/puma560.toml");                          // TOML description (DH)
 //! robot_model!(Arm, "arm.urdf");                                          // URDF: root link to the only leaf
 //! robot_model!(Arm, "arm.urdf", base = "base_link", tip = "tool0");       // URDF: the chain between two links
-//! robot_model!(Puma560, "robots/puma560.toml", no_std);                   // libm, no RobotModel impl
+//! robot_model!(Puma560, "robots/puma560.toml", no_std);                   // libm instead of std
 //! robot_model!(TwoLink { convention: standard, joints: [revolute { … }, …] });   // inline DH table
 //! ```
 //!
@@ -18,9 +18,10 @@
 //! The expansion is `pub struct TypeName;`, `impl TypeName { … }` with the description's constants (`DOF`, `BASE`,
 //! `JOINT_NAMES`, `BASE_PARAMETERS`, …) and the functions `mass_matrix`, `coriolis_matrix`, `gravity_torques`,
 //! `inverse_dynamics`, `slotine_li_regressor`, `base_parameters`, `forward_dynamics`, the kinematics `link_poses`,
-//! `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`, a private helper `fn sign`, `impl
-//! symdyn_model::RobotModel<N, B> for TypeName` (not with `no_std`) and `impl symdyn_model::RobotKinematics<N> for
-//! TypeName`. So the calling crate depends on `symdyn-model` (and on `libm` with `no_std`), and each module holds at
+//! `tip_pose`, `tip_jacobian`, `tip_jacobian_dot_qd`, the derivatives `inverse_dynamics_derivatives`,
+//! `forward_dynamics_derivatives`, a private helper `fn sign`, and `impl symdyn_model::RobotModel<N, B>`,
+//! `impl symdyn_model::RobotDerivatives<N, B>` and `impl symdyn_model::RobotKinematics<N>` for `TypeName` (with
+//! `no_std` too: the traits are `no_std`). So the calling crate depends on `symdyn-model` (and on `libm` with `no_std`), and each module holds at
 //! most one model (the helper's name would clash).
 //!
 //! A file-based model, evaluated (the description is the paper's SCARA shipped with symdyn):

@@ -112,7 +112,10 @@ fn no_std_flag_matches_cli_no_std() {
     let (robot, _) = Robot::load("scara", None, None).expect("built in");
     let want = cli_output(&robot, &CodegenOptions { type_name: None, no_std: true }, "symdyn gen scara --no-std");
     assert_same_code(&code, &want, "scara --no-std");
-    assert!(code.contains("libm::") && !code.contains("RobotModel"), "no_std code uses libm and has no trait impl");
+    assert!(
+        code.contains("libm::") && !code.contains(".sin()") && code.contains("RobotDerivatives"),
+        "no_std code uses libm and implements the runtime traits"
+    );
 }
 
 /// The inline equivalent of `examples/use-macro/two_link.toml`.

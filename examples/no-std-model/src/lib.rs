@@ -15,6 +15,17 @@
 //! let j = Scara.tip_jacobian(&q);
 //! let wz: f64 = (0..4).map(|k| j[5][k] * qd[k]).sum();
 //! assert!((wz - (qd[0] + qd[1] + qd[3])).abs() < 1e-12);
+//!
+//! // The derivatives of the dynamics, through the no_std trait: ∂q̈/∂τ is the inverse of the mass matrix.
+//! use symdyn_model::RobotDerivatives;
+//! let (_, _, hinv) = Scara.forward_dynamics_derivatives(&q, &qd, &tau, &beta);
+//! let h = Scara::mass_matrix(&q, &beta);
+//! for i in 0..4 {
+//!     for k in 0..4 {
+//!         let e: f64 = (0..4).map(|l| hinv[i][l] * h[l][k]).sum();
+//!         assert!((e - if i == k { 1.0 } else { 0.0 }).abs() < 1e-9);
+//!     }
+//! }
 //! ```
 
 #![no_std]

@@ -63,9 +63,9 @@ use graph::{Graph, Id, Input, OpCount};
 pub struct CodegenOptions {
     /// The generated type's name (default: the robot's name in CamelCase).
     pub type_name: Option<String>,
-    /// Emit `no_std` code: `libm` for sin/cos/sqrt and no implementation of [`RobotModel`](symdyn_model::RobotModel);
-    /// the `no_std` [`RobotKinematics`](symdyn_model::RobotKinematics) is implemented, so the crate including the
-    /// code depends on `symdyn-model`.
+    /// Emit `no_std` code: `libm` for sin/cos/sqrt. The runtime traits ([`RobotModel`](symdyn_model::RobotModel),
+    /// [`RobotDerivatives`](symdyn_model::RobotDerivatives), [`RobotKinematics`](symdyn_model::RobotKinematics))
+    /// are `no_std` and implemented either way, so the crate including the code depends on `symdyn-model`.
     pub no_std: bool,
 }
 
@@ -488,55 +488,51 @@ pub fn generate(robot: &Robot, options: &CodegenOptions) -> Result<Generated, Co
     let robot_name = &robot.name;
     let doc =
         format!(" The dynamic model of `{}`: {} joints, {} base parameters (of {} standard).", robot.name, n, b, p);
-    let trait_impl = if options.no_std {
-        quote!()
-    } else {
-        quote! {
-            impl symdyn_model::RobotModel<#nl, #bl> for #ty {
-                fn name(&self) -> &'static str { #ty::NAME }
-                fn joint_names(&self) -> [&'static str; #nl] { #ty::JOINT_NAMES }
-                fn base_parameter_names(&self) -> [&'static str; #bl] { #ty::BASE_PARAMETER_NAMES }
-                fn nominal_base_parameters(&self) -> [f64; #bl] { #ty::BASE_PARAMETERS }
-                fn position_limits(&self) -> [[f64; 2]; #nl] { #ty::POSITION_LIMITS }
-                fn velocity_limits(&self) -> [f64; #nl] { #ty::VELOCITY_LIMITS }
-                fn mass_matrix(&self, q: &[f64; #nl], beta: &[f64; #bl]) -> [[f64; #nl]; #nl] { #ty::mass_matrix(q, beta) }
-                fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl], beta: &[f64; #bl]) -> [[f64; #nl]; #nl] {
-                    #ty::coriolis_matrix(q, qd, beta)
-                }
-                fn gravity_torques(&self, q: &[f64; #nl], beta: &[f64; #bl]) -> [f64; #nl] { #ty::gravity_torques(q, beta) }
-                fn inverse_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl]) -> [f64; #nl] {
-                    #ty::inverse_dynamics(q, qd, qdd, beta)
-                }
-                fn slotine_li_regressor(&self, q: &[f64; #nl], qd: &[f64; #nl], qrd: &[f64; #nl], qrdd: &[f64; #nl]) -> [[f64; #bl]; #nl] {
-                    #ty::slotine_li_regressor(q, qd, qrd, qrdd)
-                }
-                fn forward_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl]) -> [f64; #nl] {
-                    #ty::forward_dynamics(q, qd, tau, beta)
-                }
-                fn standard_parameter_count(&self) -> usize { #ty::STANDARD }
-                fn standard_parameter_names(&self) -> &'static [&'static str] { &#ty::STANDARD_PARAMETER_NAMES }
-                fn nominal_standard_parameters(&self) -> &'static [f64] { &#ty::STANDARD_PARAMETERS }
-                fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; #bl]> {
-                    let pi: &[f64; #pl] = pi.try_into().ok()?;
-                    Some(#ty::base_parameters(pi))
-                }
+    // The runtime traits have no std-only part: implemented in no_std code too.
+    let trait_impl = quote! {
+        impl symdyn_model::RobotModel<#nl, #bl> for #ty {
+            fn name(&self) -> &'static str { #ty::NAME }
+            fn joint_names(&self) -> [&'static str; #nl] { #ty::JOINT_NAMES }
+            fn base_parameter_names(&self) -> [&'static str; #bl] { #ty::BASE_PARAMETER_NAMES }
+            fn nominal_base_parameters(&self) -> [f64; #bl] { #ty::BASE_PARAMETERS }
+            fn position_limits(&self) -> [[f64; 2]; #nl] { #ty::POSITION_LIMITS }
+            fn velocity_limits(&self) -> [f64; #nl] { #ty::VELOCITY_LIMITS }
+            fn mass_matrix(&self, q: &[f64; #nl], beta: &[f64; #bl]) -> [[f64; #nl]; #nl] { #ty::mass_matrix(q, beta) }
+            fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl], beta: &[f64; #bl]) -> [[f64; #nl]; #nl] {
+                #ty::coriolis_matrix(q, qd, beta)
             }
+            fn gravity_torques(&self, q: &[f64; #nl], beta: &[f64; #bl]) -> [f64; #nl] { #ty::gravity_torques(q, beta) }
+            fn inverse_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl]) -> [f64; #nl] {
+                #ty::inverse_dynamics(q, qd, qdd, beta)
+            }
+            fn slotine_li_regressor(&self, q: &[f64; #nl], qd: &[f64; #nl], qrd: &[f64; #nl], qrdd: &[f64; #nl]) -> [[f64; #bl]; #nl] {
+                #ty::slotine_li_regressor(q, qd, qrd, qrdd)
+            }
+            fn forward_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl]) -> [f64; #nl] {
+                #ty::forward_dynamics(q, qd, tau, beta)
+            }
+            fn standard_parameter_count(&self) -> usize { #ty::STANDARD }
+            fn standard_parameter_names(&self) -> &'static [&'static str] { &#ty::STANDARD_PARAMETER_NAMES }
+            fn nominal_standard_parameters(&self) -> &'static [f64] { &#ty::STANDARD_PARAMETERS }
+            fn base_parameters_of(&self, pi: &[f64]) -> Option<[f64; #bl]> {
+                let pi: &[f64; #pl] = pi.try_into().ok()?;
+                Some(#ty::base_parameters(pi))
+            }
+        }
 
-            impl symdyn_model::RobotDerivatives<#nl, #bl> for #ty {
-                fn inverse_dynamics_derivatives(
-                    &self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl],
-                ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
-                    #ty::inverse_dynamics_derivatives(q, qd, qdd, beta)
-                }
-                fn forward_dynamics_derivatives(
-                    &self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl],
-                ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
-                    #ty::forward_dynamics_derivatives(q, qd, tau, beta)
-                }
+        impl symdyn_model::RobotDerivatives<#nl, #bl> for #ty {
+            fn inverse_dynamics_derivatives(
+                &self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl], beta: &[f64; #bl],
+            ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
+                #ty::inverse_dynamics_derivatives(q, qd, qdd, beta)
+            }
+            fn forward_dynamics_derivatives(
+                &self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl], beta: &[f64; #bl],
+            ) -> (symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>, symdyn_model::DerivativeMatrix<#nl>) {
+                #ty::forward_dynamics_derivatives(q, qd, tau, beta)
             }
         }
     };
-    // The kinematics trait has no std-only part: implemented in no_std code too.
     let kinematics_impl = quote! {
         impl symdyn_model::RobotKinematics<#nl> for #ty {
             fn link_poses(&self, q: &[f64; #nl]) -> [[[f64; 4]; 4]; #nl] { #ty::link_poses(q) }
