@@ -100,6 +100,7 @@ fn rz_t(g: &mut Graph, s: Id, c: Id, v: &V3) -> V3 {
 pub struct JointMotion {
     kind: JointKind,
     xr: [[f64; 3]; 3],
+    q: Id,
     s: Id,
     c: Id,
     p: V3,
@@ -141,6 +142,23 @@ impl JointMotion {
     }
 }
 
+/// `(sin, cos)` of `q₋ + q` when this revolute joint is parallel to the revolute joint `prev` before it (its fixed
+/// rotation `X_r` is the identity), so that `R₋ R = X_r₋ Rz(q₋ + q)`: a vector of the frame before `prev` then
+/// reaches this frame by one rotation.
+fn parallel_pair(prev: &JointMotion, this: &JointMotion, g: &mut Graph) -> Option<(Id, Id)> {
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    if prev.kind != JointKind::Revolute || this.kind != JointKind::Revolute || this.xr != identity {
+        return None;
+    }
+    let sum = g.add(prev.q, this.q);
+    Some((g.sin(sum), g.cos(sum)))
+}
+
+/// The number of nonzero entries among the first two of `v` (what a rotation about `z` multiplies).
+fn planar_entries(g: &Graph, v: &V3) -> usize {
+    v[..2].iter().filter(|&&x| !g.is_zero(x)).count()
+}
+
 /// The joint motions of the chain at the joint positions of the graph's inputs.
 pub fn motions(g: &mut Graph, chain: &[JointFrame]) -> Vec<JointMotion> {
     chain
@@ -161,7 +179,7 @@ pub fn motions(g: &mut Graph, chain: &[JointFrame]) -> Vec<JointMotion> {
                     add3(g, &t, &moved)
                 }
             };
-            JointMotion { kind: f.kind, xr: f.rotation, s, c, p }
+            JointMotion { kind: f.kind, xr: f.rotation, q, s, c, p }
         })
         .collect()
 }
@@ -214,10 +232,34 @@ pub struct JointSignals {
 struct Rates {
     u: M3,
     sq: V3,
-    xy: Id,
-    xz: Id,
-    yz: Id,
-    phi: V3,
+    xy: Halved,
+    xz: Halved,
+    yz: Halved,
+    phi: [Halved; 3],
+}
+
+/// A quantity that is `node` or `½ node`: the half is left to the parameter it multiplies, which the graph then
+/// halves once per call (a parameter is shared by every link visit and column) instead of once per product.
+#[derive(Debug, Clone, Copy)]
+struct Halved {
+    node: Id,
+    half: bool,
+}
+
+impl Halved {
+    fn whole(node: Id) -> Halved {
+        Halved { node, half: false }
+    }
+    /// `coefficient · self` as one product.
+    fn times(self, g: &mut Graph, coefficient: Id) -> Id {
+        let c = if self.half {
+            let half = g.constant(0.5);
+            g.mul(half, coefficient)
+        } else {
+            coefficient
+        };
+        g.mul(c, self.node)
+    }
 }
 
 fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
@@ -234,25 +276,31 @@ fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
         [g.sub(prod[2][0], wrd[1]), g.add(prod[2][1], wrd[0]), diag(g, 0, 1)],
     ];
     if w == wr {
-        return Rates { u, sq, xy: prod[0][1], xz: prod[0][2], yz: prod[1][2], phi: *wrd };
+        let whole = Halved::whole;
+        return Rates {
+            u,
+            sq,
+            xy: whole(prod[0][1]),
+            xz: whole(prod[0][2]),
+            yz: whole(prod[1][2]),
+            phi: [whole(wrd[0]), whole(wrd[1]), whole(wrd[2])],
+        };
     }
     // From the entries of U, or from the products where one of them is zero (the ±ω̇_r,c would only cancel).
-    let half = g.constant(0.5);
     let sym = |g: &mut Graph, a: usize, b: usize| {
-        let s = if g.is_zero(prod[a][b]) || g.is_zero(prod[b][a]) {
+        let node = if g.is_zero(prod[a][b]) || g.is_zero(prod[b][a]) {
             g.add(prod[a][b], prod[b][a])
         } else {
             g.add(u[a][b], u[b][a])
         };
-        g.mul(half, s)
+        Halved { node, half: true }
     };
     // Φ_a = ½ (U_cb − U_bc) = ω̇_r,a + ½ (ω_r,c ω_b − ω_r,b ω_c) for (a, b, c) cyclic.
     let spin = |g: &mut Graph, a: usize, b: usize, c: usize| {
         if g.is_zero(prod[c][b]) && g.is_zero(prod[b][c]) {
-            wrd[a]
+            Halved::whole(wrd[a])
         } else {
-            let d = g.sub(u[c][b], u[b][c]);
-            g.mul(half, d)
+            Halved { node: g.sub(u[c][b], u[b][c]), half: true }
         }
     };
     let (xy, xz, yz) = (sym(g, 0, 1), sym(g, 0, 2), sym(g, 1, 2));
@@ -264,17 +312,15 @@ fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
 /// (`p[0..6]`) from the shared products of [`Rates`]: written out, its `x` component is
 /// `XX Φ_x − XY U₂₀ + XZ U₁₀ + YZ (P_yy − P_zz) + (ZZ − YY) P_yz`, and cyclically, so that each inertia entry
 /// multiplies one shared quantity.
-fn euler_moment(g: &mut Graph, p: &[Id; 10], r: &Rates, wd: &V3) -> V3 {
+fn euler_moment(g: &mut Graph, p: &[Id; 10], r: &Rates) -> V3 {
     let [xx, xy, xz, yy, yz, zz] = [p[0], p[1], p[2], p[3], p[4], p[5]];
     let u = &r.u;
-    let term = |g: &mut Graph, plus: &[(Id, Id)], minus: &[(Id, Id)]| {
+    let sum = |g: &mut Graph, plus: &[Id], minus: &[Id]| {
         let mut acc = g.zero();
-        for &(a, b) in plus {
-            let t = g.mul(a, b);
+        for &t in plus {
             acc = g.add(acc, t);
         }
-        for &(a, b) in minus {
-            let t = g.mul(a, b);
+        for &t in minus {
             acc = g.sub(acc, t);
         }
         acc
@@ -285,9 +331,21 @@ fn euler_moment(g: &mut Graph, p: &[Id; 10], r: &Rates, wd: &V3) -> V3 {
     let zz_yy = g.sub(zz, yy);
     let xx_zz = g.sub(xx, zz);
     let yy_xx = g.sub(yy, xx);
-    let x = term(g, &[(xx, wd[0]), (xz, u[1][0]), (yz, dyz), (zz_yy, r.yz)], &[(xy, u[2][0])]);
-    let y = term(g, &[(xy, u[2][1]), (yy, wd[1]), (xz, dzx), (xx_zz, r.xz)], &[(yz, u[0][1])]);
-    let z = term(g, &[(yz, u[0][2]), (zz, wd[2]), (xy, dxy), (yy_xx, r.xy)], &[(xz, u[1][2])]);
+    let x = {
+        let t = [r.phi[0].times(g, xx), g.mul(xz, u[1][0]), g.mul(yz, dyz), r.yz.times(g, zz_yy)];
+        let m = g.mul(xy, u[2][0]);
+        sum(g, &t, &[m])
+    };
+    let y = {
+        let t = [g.mul(xy, u[2][1]), r.phi[1].times(g, yy), g.mul(xz, dzx), r.xz.times(g, xx_zz)];
+        let m = g.mul(yz, u[0][1]);
+        sum(g, &t, &[m])
+    };
+    let z = {
+        let t = [g.mul(yz, u[0][2]), r.phi[2].times(g, zz), g.mul(xy, dxy), r.xy.times(g, yy_xx)];
+        let m = g.mul(xz, u[1][2]);
+        sum(g, &t, &[m])
+    };
     [x, y, z]
 }
 
@@ -354,23 +412,69 @@ pub fn link_wrenches(
         None => zero3(g),
     };
     let mut wrenches = Vec::with_capacity(n);
+    // (ω, ω_r, ω̇_r) of every link so far, for the shortcut across parallel joints.
+    let mut history: Vec<(V3, V3, V3)> = Vec::with_capacity(n);
     for (j, m) in motions.iter().enumerate() {
         // Acceleration of the new origin, in the previous frame, then in this one.
         let up = mat_vec(g, &u, &m.p);
         let ap = add3(g, &a, &up);
         let a_prev = m.back(g, &ap);
-        let w_prev = m.back(g, &w);
-        let wr_prev = if wr == w { w_prev } else { m.back(g, &wr) };
+        let mut w_prev = m.back(g, &w);
+        let mut wr_prev = if wr == w { w_prev } else { m.back(g, &wr) };
         let wrd_prev = m.back(g, &wrd);
-        let (qd, qrd, qrdd) = (qd[j], qrd[j], qrdd[j]);
+        let (qd_j, qrd, qrdd) = (qd[j], qrd[j], qrdd[j]);
+        // Across parallel joints j−1, j the angular quantities of link j−2 reach this frame by one rotation by
+        // `q_{j−1} + q_j` (Rz(q_j)ᵀ z = z), fewer operations where they have fewer nonzero entries than those of
+        // link j−1: `Rᵀω₋ = Rz(q₋ + q)ᵀ X_r₋ᵀ ω₋₋ + q̇₋ z`, and `Rᵀω̇_r₋ + Rᵀω_r₋ × q̇ z` has the planar part of
+        // `Rz(q₋ + q)ᵀ X_r₋ᵀ ω̇_r₋₋ + ω_r × (q̇₋ + q̇) z` (the z parts are unchanged).
+        let mut shortcut_wrd = None;
+        if j >= 2
+            && let Some((s, c)) = parallel_pair(&motions[j - 1], m, g)
+        {
+            let xr = motions[j - 1].xr;
+            let (w2, wr2, wrd2) = history[j - 2];
+            let planar = |g: &mut Graph, v2: &V3, now: &mut V3| {
+                let t = rot_num_t(g, &xr, v2);
+                if planar_entries(g, &t) < planar_entries(g, now) {
+                    let r = rz_t(g, s, c, &t);
+                    now[0] = r[0];
+                    now[1] = r[1];
+                    true
+                } else {
+                    false
+                }
+            };
+            let same = wr_prev == w_prev;
+            planar(g, &w2, &mut w_prev);
+            if same {
+                wr_prev = w_prev;
+            } else {
+                planar(g, &wr2, &mut wr_prev);
+            }
+            let mut rotated = wrd_prev;
+            if planar(g, &wrd2, &mut rotated) {
+                shortcut_wrd = Some((rotated, g.add(qd[j - 1], qd_j)));
+            }
+        }
+        let qd = qd_j;
         let (w_j, wr_j, wrd_j, a_j) = match m.kind {
             JointKind::Revolute => {
                 let w_j = [w_prev[0], w_prev[1], g.add(w_prev[2], qd)];
                 let wr_j = if wr == w && qrd == qd { w_j } else { [wr_prev[0], wr_prev[1], g.add(wr_prev[2], qrd)] };
-                // Rᵀω_r₋ × q̇ z = (ω_r,y q̇, −ω_r,x q̇, 0).
-                let cx = g.mul(wr_prev[1], qd);
-                let cy = g.mul(wr_prev[0], qd);
-                let wrd_j = [g.add(wrd_prev[0], cx), g.sub(wrd_prev[1], cy), g.add(wrd_prev[2], qrdd)];
+                let wrd_j = match shortcut_wrd {
+                    Some((rotated, both)) => {
+                        // ω_r × (q̇₋ + q̇) z: products that U shares when ω_z = q̇₋ + q̇.
+                        let cx = g.mul(wr_j[1], both);
+                        let cy = g.mul(wr_j[0], both);
+                        [g.add(rotated[0], cx), g.sub(rotated[1], cy), g.add(wrd_prev[2], qrdd)]
+                    }
+                    None => {
+                        // Rᵀω_r₋ × q̇ z = (ω_r,y q̇, −ω_r,x q̇, 0).
+                        let cx = g.mul(wr_prev[1], qd);
+                        let cy = g.mul(wr_prev[0], qd);
+                        [g.add(wrd_prev[0], cx), g.sub(wrd_prev[1], cy), g.add(wrd_prev[2], qrdd)]
+                    }
+                };
                 (w_j, wr_j, wrd_j, a_prev)
             }
             JointKind::Prismatic => {
@@ -391,16 +495,16 @@ pub fn link_wrenches(
         };
         // Φ = ω̇_r + ½ ω × ω_r (ω̇ when ω_r = ω: the cross product folds to zero).
         let r = rates(g, &w_j, &wr_j, &wrd_j);
-        let phi = r.phi;
         let p = &params.links[j];
         let ms = [p[6], p[7], p[8]];
         let ma = scale3(g, p[9], &a_j);
         let ums = mat_vec(g, &r.u, &ms);
         let f = add3(g, &ma, &ums);
-        let euler = euler_moment(g, p, &r, &phi);
+        let euler = euler_moment(g, p, &r);
         let msxa = cross(g, &ms, &a_j);
         let nn = add3(g, &euler, &msxa);
         wrenches.push((nn, f));
+        history.push((w_j, wr_j, wrd_j));
         w = w_j;
         wr = wr_j;
         wrd = wrd_j;
