@@ -77,16 +77,16 @@ fn operation_counts() {
     use symdyn::codegen::{CodegenOptions, generate};
     // (robot, function, at most).
     let bounds = [
-        ("puma560", "inverse_dynamics", 541),
+        ("puma560", "inverse_dynamics", 531),
         ("puma560", "mass_matrix", 331),
         ("puma560", "gravity_torques", 78),
-        ("puma560", "coriolis_matrix", 1431),
-        ("puma560", "slotine_li_regressor", 781),
-        ("puma560", "forward_dynamics", 1033),
+        ("puma560", "coriolis_matrix", 1367),
+        ("puma560", "slotine_li_regressor", 767),
+        ("puma560", "forward_dynamics", 1008),
         ("panda", "inverse_dynamics", 657),
         ("panda", "mass_matrix", 454),
         ("panda", "gravity_torques", 105),
-        ("panda", "coriolis_matrix", 2675),
+        ("panda", "coriolis_matrix", 2577),
         ("panda", "slotine_li_regressor", 1334),
         ("panda", "forward_dynamics", 1368),
     ];

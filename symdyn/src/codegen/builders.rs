@@ -154,6 +154,17 @@ fn parallel_pair(prev: &JointMotion, this: &JointMotion, g: &mut Graph) -> Optio
     Some((g.sin(sum), g.cos(sum)))
 }
 
+/// For a rotation that is a permutation of the axes up to signs, the axis it brings to `z` (the row of its last
+/// column's nonzero entry).
+fn signed_permutation_axis(r: &[[f64; 3]; 3]) -> Option<usize> {
+    let unit = |c: usize| {
+        let nonzero: Vec<usize> = (0..3).filter(|&i| r[i][c] != 0.0).collect();
+        (nonzero.len() == 1 && r[nonzero[0]][c].abs() == 1.0).then(|| nonzero[0])
+    };
+    let (x, y, z) = (unit(0)?, unit(1)?, unit(2)?);
+    (x != y && y != z && x != z).then_some(z)
+}
+
 /// The number of nonzero entries among the first two of `v` (what a rotation about `z` multiplies).
 fn planar_entries(g: &Graph, v: &V3) -> usize {
     v[..2].iter().filter(|&&x| !g.is_zero(x)).count()
@@ -262,7 +273,8 @@ impl Halved {
     }
 }
 
-fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
+/// `zz`, where given, is `U₂₂ = −(P_xx + P_yy)` known otherwise (see [`link_wrenches`]).
+fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3, zz: Option<Id>) -> Rates {
     // prod[a][b] = ω_r,a ω_b (symmetric when ω_r = ω, and then shared by hash-consing).
     let prod: [[Id; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| g.mul(wr[a], w[b])));
     let sq = [prod[0][0], prod[1][1], prod[2][2]];
@@ -273,7 +285,7 @@ fn rates(g: &mut Graph, w: &V3, wr: &V3, wrd: &V3) -> Rates {
     let u = [
         [diag(g, 1, 2), g.sub(prod[0][1], wrd[2]), g.add(prod[0][2], wrd[1])],
         [g.add(prod[1][0], wrd[2]), diag(g, 0, 2), g.sub(prod[1][2], wrd[0])],
-        [g.sub(prod[2][0], wrd[1]), g.add(prod[2][1], wrd[0]), diag(g, 0, 1)],
+        [g.sub(prod[2][0], wrd[1]), g.add(prod[2][1], wrd[0]), zz.unwrap_or_else(|| diag(g, 0, 1))],
     ];
     if w == wr {
         let whole = Halved::whole;
@@ -494,7 +506,14 @@ pub fn link_wrenches(
             }
         };
         // Φ = ω̇_r + ½ ω × ω_r (ω̇ when ω_r = ω: the cross product folds to zero).
-        let r = rates(g, &w_j, &wr_j, &wrd_j);
+        // About a revolute joint whose fixed rotation permutes the axes (up to signs), `ω_r,x ω_x + ω_r,y ω_y` is
+        // that of the two axes of the previous link the rotation brings to x and y (the rotation about z keeps the
+        // planar dot product): `U₂₂` is the previous link's `U_kk`, with `k` the axis brought to z.
+        let zz = match (m.kind, signed_permutation_axis(&m.xr)) {
+            (JointKind::Revolute, Some(k)) if j > 0 => Some(u[k][k]),
+            _ => None,
+        };
+        let r = rates(g, &w_j, &wr_j, &wrd_j, zz);
         let p = &params.links[j];
         let ms = [p[6], p[7], p[8]];
         let ma = scale3(g, p[9], &a_j);

@@ -14,24 +14,31 @@
 //! The `symdyn gen` command and the `robot_model!` macro both call [`generate`], so their outputs are the same.
 //!
 //! # Operation counts, and where they can still fall
-//! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 541, mass matrix 331, gravity 78,
-//! Coriolis matrix 1431, base regressor 781, forward dynamics 1033 (`symdyn gen puma560 --stats`; a test holds
-//! them); kinematics: link poses 93, tip pose 92, tip Jacobian 92, `J̇ q̇` 216.
-//! The 7-DOF Panda: 657 / 454 / 105 / 2675 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
+//! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 531, mass matrix 331, gravity 78,
+//! Coriolis matrix 1367, base regressor 767, forward dynamics 1008 (`symdyn gen puma560 --stats`; a test holds
+//! them); kinematics: link poses 93, tip pose 89, tip Jacobian 92, `J̇ q̇` 215.
+//! The 7-DOF Panda: 657 / 454 / 105 / 2577 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
 //! (966 / 778 / 205 / 6453 / 1303) every function is below 0.6×. What brought them there: the products `ω_r,a ω_b`
 //! formed once per link and shared by `U = ω̇̂_r + ω̂ ω̂_r` (the next origin's acceleration `U p`, the
 //! first-moment force `U MS`) and by the Euler moment written out entry by entry; the linear reference velocity
 //! eliminated from the Slotine–Li recursion; the regressor's per-link wrench regressors projected once per
-//! (joint, link) pair on the transported axes instead of carried through the backward recursion column by column.
+//! (joint, link) pair on the transported axes instead of carried through the backward recursion column by column;
+//! across parallel joints (the PUMA's 2 and 3) one rotation by `q₋ + q` of the angular velocity and acceleration
+//! of the link before both (sine and cosine of the sum not counted); the halves of the Slotine–Li products
+//! `P_ab = ½ (U_ab + U_ba)` and `Φ = ½ (U_cb − U_bc)` left to the inertia parameter they multiply (halved once per
+//! call, not once per column and link); `U₂₂` of a link behind an axis-permuting joint taken from the previous
+//! link's diagonal (the rotation about `z` keeps the planar dot product `ω_r,x ω_x + ω_r,y ω_y`).
 //! Ideas not yet taken: the Coriolis matrix (2.6 inverse dynamics) still runs one reference recursion per column
 //! (its rows below the diagonal come free with the backward recursion, the rows above from the transported axes) —
 //! a composite (CRBA-like) Christoffel recursion that shares the composite `B` across columns (Echeandia & Wensing
-//! 2021) would cut the per-(column, link) wrenches; the inverse dynamics could use trigonometric identities the
-//! graph cannot see: `sin² + cos² = 1` where a rotated vector's length is known (the second link's `ω`), and
-//! `sin(q₂ + q₃)` (not counted) for what crosses two parallel joints unchanged.
+//! 2021) would cut the per-(column, link) wrenches, and so would the bilinear part of each link's Slotine–Li
+//! wrench formed once per link as a matrix of `ω` applied to each column's `ω_r` (the transported axis); the
+//! inverse dynamics spends about 90 operations per middle link (rotations of `ω`, `ω̇`, `V̇`; `U`; the Euler
+//! moment; `MS × V̇`, `U MS`) and 20 per joint backward, and could still use `sin² + cos² = 1` where a rotated
+//! vector's length is known (the second link's `ω`).
 //!
-//! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 3476 (5.8× the
-//! inverse dynamics) and `forward_dynamics_derivatives` 5177 for the PUMA 560; 6525 (9.0×) and 9067 for the 7-DOF
+//! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 2958 (5.6× the
+//! inverse dynamics) and `forward_dynamics_derivatives` 4678 for the PUMA 560; 6525 (9.0×) and 9067 for the 7-DOF
 //! Panda-geometry arm (728). They are forward-mode derivatives of the Newton–Euler graph, one pass per joint; the
 //! pass for `q_j` touches only the links from `j` on in the forward recursion but carries its wrench back through
 //! every joint. The spatial Slotine–Li form differentiated the same way costs more (5144 for the PUMA 560). Not
