@@ -34,8 +34,8 @@
 //! 2021) would cut the per-(column, link) wrenches, and so would the bilinear part of each link's Slotine–Li
 //! wrench formed once per link as a matrix of `ω` applied to each column's `ω_r` (the transported axis); the
 //! inverse dynamics spends about 90 operations per middle link (rotations of `ω`, `ω̇`, `V̇`; `U`; the Euler
-//! moment; `MS × V̇`, `U MS`) and 20 per joint backward, and could still use `sin² + cos² = 1` where a rotated
-//! vector's length is known (the second link's `ω`).
+//! moment; `MS × V̇`, `U MS`) and 20 per joint backward; what is left of `sin² + cos² = 1` (the differences of
+//! squares `P_xx − P_yy` of the second link, `cos 2q` times `q̇₁²`) would need the sines of multiple angles.
 //!
 //! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 2958 (5.6× the
 //! inverse dynamics) and `forward_dynamics_derivatives` 4678 for the PUMA 560; 6525 (9.0×) and 9067 for the 7-DOF
