@@ -664,3 +664,34 @@ pub fn coriolis_matrix(g: &mut Graph, motions: &[JointMotion], params: &LinkPara
     }
     c
 }
+
+/// The total wrench (moment, force) at every joint frame: each link's wrench plus its child's carried into its
+/// frame, the backward recursion of [`joint_forces`] with its intermediate results kept.
+pub fn accumulated_wrenches(g: &mut Graph, motions: &[JointMotion], mut wrenches: Vec<(V3, V3)>) -> Vec<(V3, V3)> {
+    for j in (0..motions.len().saturating_sub(1)).rev() {
+        let moved = motions[j + 1].force_forward(g, &wrenches[j + 1]);
+        wrenches[j] = add_spatial(g, &wrenches[j], &moved);
+    }
+    wrenches
+}
+
+/// A wrench of joint `j`'s frame expressed in the previous frame (`Xᵀ f`, `motion` the joint's motion).
+pub fn wrench_to_parent(g: &mut Graph, motion: &JointMotion, f: &(V3, V3)) -> (V3, V3) {
+    motion.force_forward(g, f)
+}
+
+/// The joint's force in a wrench of its own frame (the moment about `z`, or the force along `z`).
+pub fn joint_force(motion: &JointMotion, f: &(V3, V3)) -> Id {
+    joint_component(motion.kind, f)
+}
+
+/// `S ×* f` for the joint's unit axis `S` and a wrench `f` of its frame: `(z × n, z × f)` (revolute) or
+/// `(z × f, 0)` (prismatic). `Xᵀ (S ×* f)` is the derivative of `Xᵀ f` with respect to the joint's position.
+pub fn axis_cross_wrench(g: &mut Graph, motion: &JointMotion, f: &(V3, V3)) -> (V3, V3) {
+    let z = g.zero();
+    let turn = |g: &mut Graph, v: &V3| [g.neg(v[1]), v[0], z];
+    match motion.kind {
+        JointKind::Revolute => (turn(g, &f.0), turn(g, &f.1)),
+        JointKind::Prismatic => (turn(g, &f.1), [z, z, z]),
+    }
+}
