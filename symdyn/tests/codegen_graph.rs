@@ -83,16 +83,16 @@ fn operation_counts() {
         ("puma560", "coriolis_matrix", 1431),
         ("puma560", "slotine_li_regressor", 781),
         ("puma560", "forward_dynamics", 1033),
-        ("puma560", "inverse_dynamics_derivatives", 2764),
-        ("puma560", "forward_dynamics_derivatives", 4452),
+        ("puma560", "inverse_dynamics_derivatives", 2714),
+        ("puma560", "forward_dynamics_derivatives", 4403),
         ("panda", "inverse_dynamics", 657),
         ("panda", "mass_matrix", 454),
         ("panda", "gravity_torques", 105),
         ("panda", "coriolis_matrix", 2675),
         ("panda", "slotine_li_regressor", 1334),
         ("panda", "forward_dynamics", 1368),
-        ("panda", "inverse_dynamics_derivatives", 4351),
-        ("panda", "forward_dynamics_derivatives", 6854),
+        ("panda", "inverse_dynamics_derivatives", 4253),
+        ("panda", "forward_dynamics_derivatives", 6758),
     ];
     for d in robots::ALL {
         let (robot, _) = Robot::load(d.name, None, None).unwrap();

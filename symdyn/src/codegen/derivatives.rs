@@ -14,8 +14,8 @@
 //! derivative wrench carried back to joint `j` gives the rows above by projection on the transported axes. Reverse
 //! mode takes one pass per joint torque for all of `q` and `q̇` at once; there a product with `sin q_k` or `cos q_k`
 //! hands its adjoint to `q_k` directly, grouped by adjoint, so that a rotation's derivative is again its other
-//! output. Reverse mode is the cheaper on six and seven joints (PUMA 560: 2764 against 2893 forward, Panda: 4351
-//! against 5346), forward mode on three.
+//! output. Reverse mode is the cheaper (PUMA 560: 2714 against 2893 forward, Panda: 4253 against 5346, the
+//! three-joint PUMA: 432 against 438).
 
 use super::builders::{self, JointMotion, JointSignals, LinkParameters, V3};
 use super::graph::{Graph, Id, Input, Node};
@@ -49,10 +49,11 @@ type Term = (Id, bool, Id);
 
 /// The gradient of `output` with respect to the inputs `wrt`, by reverse accumulation over its schedule.
 ///
-/// A product `t · u` with `t = sin q` or `cos q` does not pass its adjoint `a` on to `t`: it leaves the term
-/// `a · (∂t/∂q) u` for `q`, and the terms of `q` are summed grouped by their adjoint. A rotation `(c u₀ + s u₁,
-/// c u₁ − s u₀)` thereby gives `a · (c u₁ − s u₀)`, its own other output, as the derivative's factor (what forward
-/// mode gets from the quarter turn) instead of carrying `a u₀, a u₁` to `c` and `s`.
+/// A product `t · u` passes its adjoint `a` on to `t` as the term `a · u`, and a node's terms are summed grouped by
+/// their adjoint (`a · (u + v)` for `a · u + a · v`) once all its users are done. With `t = sin q` or `cos q` the
+/// term goes to `q` itself, as `a · (∂t/∂q) u`: a rotation `(c u₀ + s u₁, c u₁ − s u₀)` thereby gives
+/// `a · (c u₁ − s u₀)`, its own other output, as the derivative's factor (what forward mode gets from the quarter
+/// turn) instead of carrying `a u₀, a u₁` to `c` and `s`.
 fn gradient(g: &mut Graph, output: Id, wrt: &[Input]) -> Vec<Id> {
     use std::collections::{HashMap, HashSet};
     let order = g.schedule(&[output]);
@@ -97,7 +98,22 @@ fn gradient(g: &mut Graph, output: Id, wrt: &[Input]) -> Vec<Id> {
         };
         adj.insert(x, new);
     };
+    let mut pending: HashMap<Id, Vec<(Id, Id)>> = HashMap::new();
     for &id in order.iter().rev() {
+        if let Some(list) = pending.remove(&id) {
+            let mut groups: Vec<(Id, Vec<Id>)> = Vec::new();
+            for (a, u) in list {
+                match groups.iter_mut().find(|(x, _)| *x == a) {
+                    Some((_, v)) => v.push(u),
+                    None => groups.push((a, vec![u])),
+                }
+            }
+            for (a, us) in groups {
+                let s = g.sum(&us);
+                let v = g.mul(a, s);
+                acc(g, &mut adj, id, v);
+            }
+        }
         let Some(&a_id) = adj.get(&id) else { continue };
         match g.node(id) {
             Node::Const(_) | Node::Sign(_) => {}
@@ -120,9 +136,8 @@ fn gradient(g: &mut Graph, output: Id, wrt: &[Input]) -> Vec<Id> {
                         let dt = if positive { g.cos(x) } else { g.sin(x) };
                         let partner = g.mul(dt, u);
                         terms.entry(q).or_default().push((a_id, positive, partner));
-                    } else {
-                        let v = g.mul(a_id, u);
-                        acc(g, &mut adj, t, v);
+                    } else if active.contains(&t) {
+                        pending.entry(t).or_default().push((a_id, u));
                     }
                 }
             }
@@ -243,9 +258,9 @@ fn add_wrench(g: &mut Graph, a: &(V3, V3), b: &(V3, V3)) -> (V3, V3) {
 /// Both are formed, and the one that takes fewer operations once factored is kept: forward mode
 /// ([`ForwardColumns`], one pass per `q_j` and one per `q̇_j`, each through the links from `j` on) and reverse mode
 /// ([`gradient`], one pass per joint torque for all of `q` and `q̇` at once, through the links from the torque's
-/// joint on and the kinematics of all). Reverse mode wins on the PUMA 560 and the Panda; forward mode on arms of
-/// three joints. (Forward columns for the first joints and reverse rows for the others never win: the two halves
-/// share little.)
+/// joint on and the kinematics of all). Reverse mode wins on every built-in robot (by a few operations on the
+/// three-joint arm, where forward mode won before the adjoint terms were grouped); forward mode is the fallback.
+/// (Forward columns for the first joints and reverse rows for the others never win: the two halves share little.)
 pub fn inverse_dynamics_derivatives(
     g: &mut Graph,
     motions: &[JointMotion],
