@@ -37,13 +37,13 @@
 //! moment; `MS × V̇`, `U MS`) and 20 per joint backward; what is left of `sin² + cos² = 1` (the differences of
 //! squares `P_xx − P_yy` of the second link, `cos 2q` times `q̇₁²`) would need the sines of multiple angles.
 //!
-//! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 2714 (5.02× the
-//! inverse dynamics) and `forward_dynamics_derivatives` 4403 for the PUMA 560; 4253 (6.5×) and 6758 for the 7-DOF
+//! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 2591 (4.88× the
+//! inverse dynamics) and `forward_dynamics_derivatives` 4263 for the PUMA 560; 4253 (6.5×) and 6758 for the 7-DOF
 //! Panda. They are the graph's reverse-mode derivatives of the Newton–Euler recursion, one pass per joint torque for
 //! all of `q` and `q̇` (a node's adjoint terms grouped by adjoint, and a product with `sin q_k` or `cos q_k` handing
 //! its adjoint straight to `q_k`, so that a rotation's derivative is its other output, as in forward mode), or its
 //! forward-mode derivatives, one pass per `q_j` and per `q̇_j`, whichever is cheaper (reverse mode on every built-in
-//! robot; forward mode takes 2893 and 5346). Not yet taken: the analytic recursion of Carpentier & Mansard (2018),
+//! robot; forward mode takes 7–25 % more). Not yet taken: the analytic recursion of Carpentier & Mansard (2018),
 //! whose `O(n²)` part is one dot product of 6-vectors per (joint, joint) pair, in a common frame (it needs the
 //! world-frame inertias and a composite of the 6 × 6 velocity-dependent maps, which cost more than the local-frame
 //! recursion in this graph unless shared); `∂τ/∂q̇ = 2 C + diag(Fv)` from the Coriolis matrix costs more than
