@@ -7,7 +7,7 @@ use symdyn::robot::Robot;
 use symdyn::robot::sampling::{random_state, seeded};
 
 mod support;
-use support::graph_eval::{Tape, call};
+use support::graph_eval::{call, run};
 
 const STATES: usize = 100;
 /// Central differences against the analytic derivatives, relative to the matrix's norm.
@@ -61,31 +61,30 @@ fn state(robot: &Robot, rng: &mut rand_chacha::ChaCha8Rng) -> [Vec<f64>; 3] {
 fn check(name: &str, built: &Built, robot: &Robot) {
     let n = robot.dof();
     let none = vec![0.0; n];
-    let id = Tape::new(built, "inverse_dynamics");
-    let fd = Tape::new(built, "forward_dynamics");
+    let (id_tape, fd_tape) = (built.tape("inverse_dynamics").unwrap(), built.tape("forward_dynamics").unwrap());
+    let id = |v: [&[f64]; 4]| run(&id_tape, built, v);
+    let fd = |v: [&[f64]; 4]| run(&fd_tape, built, v);
     let mut rng = seeded(7);
     for k in 0..STATES {
         let [q, qd, qdd] = state(robot, &mut rng);
         let at = |what: &str| format!("{name}, state {k}: {what}");
-        let tau = id.eval([&q, &qd, &qdd, &none]);
-        // The tape is the graph's own interpreter, flattened: the two agree exactly.
-        assert_eq!(tau, call(built, "inverse_dynamics", [&q, &qd, &qdd, &none, &none, &none]), "{}", at("tape"));
+        let tau = id([&q, &qd, &qdd, &none]);
 
         let d = call(built, "inverse_dynamics_derivatives", [&q, &qd, &qdd, &none, &none, &none]);
         let (dq, dqd) = d.split_at(n * n);
-        let want = central_difference(&q, n, |x| id.eval([x, &qd, &qdd, &none]));
+        let want = central_difference(&q, n, |x| id([x, &qd, &qdd, &none]));
         assert_close(dq, &want, TOL, &at("∂τ/∂q vs central differences of inverse_dynamics"));
-        let want = central_difference(&qd, n, |x| id.eval([&q, x, &qdd, &none]));
+        let want = central_difference(&qd, n, |x| id([&q, x, &qdd, &none]));
         assert_close(dqd, &want, TOL, &at("∂τ/∂q̇ vs central differences of inverse_dynamics"));
 
         let d = call(built, "forward_dynamics_derivatives", [&q, &qd, &none, &none, &none, &tau]);
         let (dq, rest) = d.split_at(n * n);
         let (dqd, dtau) = rest.split_at(n * n);
-        let want = central_difference(&q, n, |x| fd.eval([x, &qd, &none, &tau]));
+        let want = central_difference(&q, n, |x| fd([x, &qd, &none, &tau]));
         assert_close(dq, &want, TOL, &at("∂q̈/∂q vs central differences of forward_dynamics"));
-        let want = central_difference(&qd, n, |x| fd.eval([&q, x, &none, &tau]));
+        let want = central_difference(&qd, n, |x| fd([&q, x, &none, &tau]));
         assert_close(dqd, &want, TOL, &at("∂q̈/∂q̇ vs central differences of forward_dynamics"));
-        let want = central_difference(&tau, n, |x| fd.eval([&q, &qd, &none, x]));
+        let want = central_difference(&tau, n, |x| fd([&q, &qd, &none, x]));
         assert_close(dtau, &want, TOL, &at("∂q̈/∂τ vs central differences of forward_dynamics"));
 
         let h = call(built, "mass_matrix", [&q, &none, &none, &none, &none, &none]);

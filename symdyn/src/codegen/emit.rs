@@ -32,7 +32,9 @@ impl Output {
     pub fn with_nodes(&self, nodes: &[Id]) -> Output {
         let mut next = nodes.iter().copied();
         let mut take = |m: &[Vec<Id>]| -> Vec<Vec<Id>> {
-            m.iter().map(|row| row.iter().map(|_| next.next().expect("as many nodes as the output")).collect()).collect()
+            m.iter()
+                .map(|row| row.iter().map(|_| next.next().expect("as many nodes as the output")).collect())
+                .collect()
         };
         match self {
             Output::Vector(v) => Output::Vector(take(std::slice::from_ref(v)).remove(0)),

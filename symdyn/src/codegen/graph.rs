@@ -561,28 +561,9 @@ impl Graph {
         acc.unwrap_or_else(|| self.zero())
     }
 
-    /// Evaluates `outputs` with the given input values (a reference interpreter for tests).
+    /// Evaluates `outputs` with the given input values, as the emitted code would ([`Tape`](super::Tape)).
     pub fn eval(&self, outputs: &[Id], input: &impl Fn(Input) -> f64) -> Vec<f64> {
-        let order = self.schedule(outputs);
-        let mut values: HashMap<Id, f64> = HashMap::with_capacity(order.len());
-        for id in order {
-            let v = |x: Id| values[&x];
-            let value = match self.node(id) {
-                Node::Const(c) => c,
-                Node::Input(i) => input(i),
-                Node::Add(a, b) => v(a) + v(b),
-                Node::Sub(a, b) => v(a) - v(b),
-                Node::Mul(a, b) => v(a) * v(b),
-                Node::Div(a, b) => v(a) / v(b),
-                Node::Neg(a) => -v(a),
-                Node::Sin(a) => v(a).sin(),
-                Node::Cos(a) => v(a).cos(),
-                Node::Sqrt(a) => v(a).sqrt(),
-                Node::Sign(a) => symdyn_model::sign(v(a)),
-            };
-            values.insert(id, value);
-        }
-        outputs.iter().map(|o| values[o]).collect()
+        super::evaluate::Tape::new(self, outputs).eval(input)
     }
 }
 

@@ -11,6 +11,10 @@
 //! subexpressions are shared across all outputs of a function, and the operation counts are reported. The graph
 //! builders and the emitter are internal; [`generate`], [`build`] and [`render_file`] are the surface.
 //!
+//! A [`Built`] model also evaluates its functions without compiling them ([`Built::evaluate`],
+//! [`Built::evaluate_all`], `evaluate.rs`): the same graph, the same operations in the same order, so the values are
+//! the emitted code's. `symdyn eval --generated` prints them, and the check against Pinocchio compares them.
+//!
 //! The `symdyn gen` command and the `robot_model!` macro both call [`generate`], so their outputs are the same.
 //!
 //! # Operation counts, and where they can still fall
@@ -42,6 +46,7 @@
 pub(crate) mod builders;
 pub(crate) mod derivatives;
 pub(crate) mod emit;
+pub(crate) mod evaluate;
 pub mod graph;
 pub(crate) mod kinematics;
 
@@ -57,6 +62,8 @@ use crate::robot::Robot;
 use builders::{JointSignals, LinkParameters};
 use emit::{Arg, Function, MathLib, Output};
 use graph::{Graph, Id, Input, OpCount};
+
+pub use evaluate::{EvaluateError, Evaluation, EvaluationInputs, FunctionTape, Inputs, Tape, Value};
 
 /// Options of the generator.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -292,7 +299,8 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     let (dqdd_dq, dqdd_dqd) = derivatives::forward_dynamics_derivatives(&mut g, &hinv, &fd_dtau_dq, &fd_dtau_dqd);
 
     let arg = |name: &'static str, len: usize| Arg { name, len };
-    let functions: Vec<Function> = vec![
+    let functions: Vec<Function> =
+        vec![
         Function {
             name: "mass_matrix",
             doc: " The inertia matrix `H(q)` (armature on the diagonal) for base parameters `beta`.".into(),
