@@ -1,11 +1,24 @@
 #!/usr/bin/env python3
 """symdyn against an independent library: published robot URDFs (the example-robot-data collection, as their
-vendors and maintainers wrote them) evaluated by `symdyn eval` and by Pinocchio, at seeded random states.
+vendors and maintainers wrote them) evaluated by symdyn and by Pinocchio, at seeded random states.
 
 For each arm the chain runs from a base link to a tip link; joints off the chain are locked where symdyn locks them
 (at 0 clamped into their limits) with Pinocchio's reduced model, and gravity is (0, 0, -9.81) in the base-link frame.
-Compared: the inverse dynamics tau, the mass matrix H, the gravity torques D and C(q, qd) qd, rigid body only
-(`--no-drives`), each as the largest error relative to the largest entry. Exit status 1 when any exceeds the tolerance.
+Everything is rigid body only (`--no-drives`) and each quantity is scored by its largest error relative to its
+largest entry, the worst over the states. Exit status 1 when any exceeds its tolerance.
+
+Two symdyn evaluations at each state:
+- `symdyn eval --json`, the numeric recursions: the inverse dynamics tau (against pin.rnea), the mass matrix H
+  (pin.crba), the gravity torques D (pin.computeGeneralizedGravity) and C(q, qd) qd (pin.nonLinearEffects - D);
+- `symdyn eval --generated --json`, every generated function evaluated on its expression graph (the values of the
+  emitted Rust): inverse_dynamics, mass_matrix, gravity_torques and coriolis_matrix . qd as above; forward_dynamics
+  (pin.aba at the same tau, the generated inverse dynamics at the state); tip_pose (data.oMf of the tip link frame,
+  relative to the base link frame); tip_jacobian (pin.computeFrameJacobian, LOCAL_WORLD_ALIGNED, rotated into the
+  base-link frame; rows linear then angular); tip_jacobian_dot_qd (pin.getFrameClassicalAcceleration at qdd = 0,
+  LOCAL_WORLD_ALIGNED, rotated likewise); inverse_dynamics_derivatives (pin.computeRNEADerivatives: dtau/dq,
+  dtau/dqd) and forward_dynamics_derivatives (pin.computeABADerivatives: dqdd/dq, dqdd/dqd and Minv).
+The tip is the --tip link frame (links after the last movable joint merged, their fixed origins composed into the
+tool transform), or the only leaf link.
 
 Usage: tests/independent/against_pinocchio.py [path/to/symdyn]   (needs: pip install pin example-robot-data)
 """
@@ -14,12 +27,18 @@ import json
 import os
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pinocchio as pin
 
 TOLERANCE = 1e-9
+# The forward dynamics and the derivatives: solving with H multiplies the two models' differences (up to 5e-11 in tau
+# where a file writes right angles to 10 digits) by H's condition number.
+TOLERANCE_LOOSE = 1e-8
 STATES = 10
+# Of the STATES, how many also evaluate the generated functions (each call builds the expression graph).
+GENERATED_STATES = 10
 
 # (file under example-robot-data's robots/, base link or None for the root, tip link or None for the only leaf)
 ARMS = [
@@ -58,10 +77,22 @@ def link_frame(model, name):
     return fid
 
 
+def leaf_link(path):
+    """The only leaf link of the URDF tree (symdyn's default tip)."""
+    root = ET.parse(path).getroot()
+    parents = {j.find("parent").get("link") for j in root.findall("joint")}
+    leaves = [link.get("name") for link in root.findall("link") if link.get("name") not in parents]
+    if len(leaves) != 1:
+        raise ValueError(f"the tree has {len(leaves)} leaves: no default tip")
+    return leaves[0]
+
+
 def chain_model(path, base, tip):
-    """The reduced Pinocchio model of the chain, the chain's joint names in order, and the lock configuration."""
+    """The reduced Pinocchio model of the chain, the chain's joint names in order, and the frame ids of the base
+    link (None for the root) and of the tip link in the reduced model."""
     full = pin.buildModelFromUrdf(path)
-    tip_frame = link_frame(full, tip) if tip else max(range(len(full.frames)), key=lambda f: full.frames[f].parentJoint)
+    tip = tip or leaf_link(path)
+    tip_frame = link_frame(full, tip)
     base_joint = full.frames[link_frame(full, base)].parentJoint if base else 0
     chain = []
     j = full.frames[tip_frame].parentJoint
@@ -79,16 +110,17 @@ def chain_model(path, base, tip):
     locked = [k for k in range(1, full.njoints) if k not in chain]
     reduced = pin.buildReducedModel(full, locked, q_ref)
     names = [full.names[k] for k in chain]
+    base_frame = link_frame(reduced, base) if base else None
     # Gravity along -z of the base link.
     data = reduced.createData()
     pin.framesForwardKinematics(reduced, data, pin.neutral(reduced))
-    rot = data.oMf[reduced.getFrameId(base, pin.BODY)].rotation if base else np.eye(3)
+    rot = data.oMf[base_frame].rotation if base else np.eye(3)
     reduced.gravity.linear = rot @ np.array([0.0, 0.0, -9.81])
-    return reduced, names
+    return reduced, names, base_frame, link_frame(reduced, tip)
 
 
-def symdyn_eval(symdyn, path, base, tip, q, qd, qdd):
-    args = [symdyn, "eval", path, "--no-drives", "--json"]
+def symdyn_eval(symdyn, path, base, tip, q, qd, qdd, generated=False):
+    args = [symdyn, "eval", path, "--no-drives", "--json"] + (["--generated"] if generated else [])
     args += ["--q=" + ",".join(map(repr, q)), "--qd=" + ",".join(map(repr, qd)), "--qdd=" + ",".join(map(repr, qdd))]
     if base:
         args += ["--base", base]
@@ -105,13 +137,64 @@ def relative(a, b):
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
 
 
+def symmetric(upper):
+    """The full matrix of one whose upper triangle Pinocchio fills (crba, Minv)."""
+    return np.triu(upper) + np.triu(upper, 1).T
+
+
+# The columns of the table: the numeric `symdyn eval`, then the generated functions.
+NUMERIC = ["tau", "H", "D", "Cqd"]
+GENERATED = ["tau", "H", "D", "Cqd", "FD", "pose", "J", "Jdqd", "dID", "dFD"]
+LOOSE = {"FD", "dID", "dFD"}
+
+
+def generated_errors(got, model, data, qp, vp, idx, base_frame, tip_frame):
+    """The generated functions at one state against Pinocchio: the relative error of each GENERATED column."""
+    f = got["functions"]
+    ix = np.ix_(idx, idx)
+    tau_in = np.zeros(model.nv)
+    tau_in[idx] = got["inputs"]["tau"]
+    g = pin.computeGeneralizedGravity(model, data, qp)[idx]
+    nle = pin.nonLinearEffects(model, data, qp, vp)[idx]
+    qd = np.asarray(got["inputs"]["qd"])
+    qdd = np.zeros(model.nv)
+    qdd[idx] = got["inputs"]["qdd"]
+    e = {
+        "tau": relative(f["inverse_dynamics"], pin.rnea(model, data, qp, vp, qdd)[idx]),
+        "H": relative(f["mass_matrix"], symmetric(pin.crba(model, data, qp))[ix]),
+        "D": relative(f["gravity_torques"], g),
+        "Cqd": relative(np.asarray(f["coriolis_matrix"]) @ qd, nle - g),
+        "FD": relative(f["forward_dynamics"], pin.aba(model, data, qp, vp, tau_in)[idx]),
+    }
+    # Kinematics of the tip, in the base-link frame.
+    pin.forwardKinematics(model, data, qp, vp, np.zeros(model.nv))
+    pin.updateFramePlacements(model, data)
+    base = data.oMf[base_frame] if base_frame is not None else pin.SE3.Identity()
+    r = base.rotation.T
+    e["pose"] = relative(f["tip_pose"], base.actInv(data.oMf[tip_frame]).homogeneous)
+    acc = pin.getFrameClassicalAcceleration(model, data, tip_frame, pin.LOCAL_WORLD_ALIGNED)
+    e["Jdqd"] = relative(f["tip_jacobian_dot_qd"], np.concatenate([r @ acc.linear, r @ acc.angular]))
+    jac = pin.computeFrameJacobian(model, data, qp, tip_frame, pin.LOCAL_WORLD_ALIGNED)[:, idx]
+    e["J"] = relative(f["tip_jacobian"], np.vstack([r @ jac[:3], r @ jac[3:]]))
+    # Derivatives.
+    dtau_dq, dtau_dv, _ = pin.computeRNEADerivatives(model, data, qp, vp, qdd)
+    want = np.concatenate([dtau_dq[ix].ravel(), dtau_dv[ix].ravel()])
+    e["dID"] = relative(np.ravel(f["inverse_dynamics_derivatives"]), want)
+    ddq_dq, ddq_dv, minv = pin.computeABADerivatives(model, data, qp, vp, tau_in)
+    want = np.concatenate([ddq_dq[ix].ravel(), ddq_dv[ix].ravel(), symmetric(minv)[ix].ravel()])
+    e["dFD"] = relative(np.ravel(f["forward_dynamics_derivatives"]), want)
+    return e
+
+
 def check(symdyn, root, file, base, tip, rng):
     path = os.path.join(root, file)
-    model, names = chain_model(path, base, tip)
+    model, names, base_frame, tip_frame = chain_model(path, base, tip)
     data = model.createData()
     joints = [model.joints[model.getJointId(n)] for n in names]
-    worst = {"tau": 0.0, "H": 0.0, "D": 0.0, "Cqd": 0.0}
-    for _ in range(STATES):
+    idx = [jm.idx_v for jm in joints]
+    numeric = dict.fromkeys(NUMERIC, 0.0)
+    generated = dict.fromkeys(GENERATED, 0.0)
+    for k in range(STATES):
         q, qd, qdd = [], [], []
         qp, vp, ap = pin.neutral(model), np.zeros(model.nv), np.zeros(model.nv)
         for jm in joints:
@@ -129,17 +212,27 @@ def check(symdyn, root, file, base, tip, rng):
                 qp[jm.idx_q] = x
             vp[jm.idx_v], ap[jm.idx_v] = v, a
         got = symdyn_eval(symdyn, path, base, tip, q, qd, qdd)
-        idx = [jm.idx_v for jm in joints]
         tau = pin.rnea(model, data, qp, vp, ap)[idx]
-        h = pin.crba(model, data, qp)
-        h = np.triu(h) + np.triu(h, 1).T
+        h = symmetric(pin.crba(model, data, qp))
         g = pin.computeGeneralizedGravity(model, data, qp)[idx]
         nle = pin.nonLinearEffects(model, data, qp, vp)[idx]
-        worst["tau"] = max(worst["tau"], relative(got["tau"], tau))
-        worst["H"] = max(worst["H"], relative(got["mass_matrix"], h[np.ix_(idx, idx)]))
-        worst["D"] = max(worst["D"], relative(got["gravity"], g))
-        worst["Cqd"] = max(worst["Cqd"], relative(got["coriolis"], nle - g))
-    return len(names), worst
+        numeric["tau"] = max(numeric["tau"], relative(got["tau"], tau))
+        numeric["H"] = max(numeric["H"], relative(got["mass_matrix"], h[np.ix_(idx, idx)]))
+        numeric["D"] = max(numeric["D"], relative(got["gravity"], g))
+        numeric["Cqd"] = max(numeric["Cqd"], relative(got["coriolis"], nle - g))
+        if k < GENERATED_STATES:
+            got = symdyn_eval(symdyn, path, base, tip, q, qd, qdd, generated=True)
+            for key, err in generated_errors(got, model, data, qp, vp, idx, base_frame, tip_frame).items():
+                generated[key] = max(generated[key], err)
+    return len(names), numeric, generated
+
+
+def failing(numeric, generated):
+    """Whether any column exceeds its tolerance."""
+    worst = max(numeric.values())
+    worst_generated = max(v for k, v in generated.items() if k not in LOOSE)
+    worst_loose = max(generated[k] for k in LOOSE)
+    return worst > TOLERANCE or worst_generated > TOLERANCE or worst_loose > TOLERANCE_LOOSE
 
 
 def main():
@@ -148,24 +241,32 @@ def main():
     root = robots_dir()
     rng = np.random.default_rng(2026)
     failed = False
-    print(f"{'robot (chain)':<58} {'dof':>3} {'tau':>9} {'H':>9} {'D':>9} {'C qd':>9}")
+    width = 54
+    print(f"{'':<{width}} {'':>3} {'symdyn eval':<31} {'symdyn eval --generated'}")
+    columns = " ".join(f"{c:>7}" for c in NUMERIC) + " | " + " ".join(f"{c:>7}" for c in GENERATED)
+    print(f"{'robot (chain)':<{width}} {'dof':>3} {columns}")
     for file, base, tip in ARMS:
-        label = f"{file.split('/')[-1]} ({base or 'root'} -> {tip or 'leaf'})"
+        label = f"{file.split('/')[-1].removesuffix('.urdf')} ({base or 'root'} -> {tip or 'leaf'})"
         try:
-            dof, w = check(symdyn, root, file, base, tip, rng)
+            dof, numeric, generated = check(symdyn, root, file, base, tip, rng)
         except RuntimeError as e:
-            print(f"{label:<58} symdyn failed: {e}")
+            print(f"{label:<{width}} symdyn failed: {e}")
             failed = True
             continue
         except (ValueError, IndexError) as e:
             # The reference itself cannot build this model (e.g. duplicate frame names): nothing to compare.
-            print(f"{label:<58} skipped, Pinocchio cannot build the reduced model: {e}")
+            print(f"{label:<{width}} skipped, Pinocchio cannot build the reduced model: {e}")
             continue
-        bad = max(w.values()) > TOLERANCE
+        bad = failing(numeric, generated)
         failed |= bad
         mark = "  FAIL" if bad else ""
-        print(f"{label:<58} {dof:>3} {w['tau']:>9.1e} {w['H']:>9.1e} {w['D']:>9.1e} {w['Cqd']:>9.1e}{mark}")
-    print(f"largest error relative to the largest entry; tolerance {TOLERANCE:.0e}")
+        values = " ".join(f"{numeric[c]:>7.0e}" for c in NUMERIC) + " | "
+        values += " ".join(f"{generated[c]:>7.0e}" for c in GENERATED)
+        print(f"{label:<{width}} {dof:>3} {values}{mark}")
+    print(
+        f"largest error relative to the largest entry over {STATES} states ({GENERATED_STATES} for the generated "
+        f"functions); tolerance {TOLERANCE:.0e}, {TOLERANCE_LOOSE:.0e} for FD, dID, dFD"
+    )
     sys.exit(1 if failed else 0)
 
 
