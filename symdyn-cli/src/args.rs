@@ -79,9 +79,9 @@ impl RobotArgs {
     }
 }
 
-/// The default of `--max-joints` for `gen`, `params` and `graph`, whose derivations grow with about the fourth power
-/// of the number of joints (measured on general chains in a debug build on 2 busy cores: 6 s at 10 joints, 1–2 min
-/// at 20; a release build is about 10 times faster).
+/// The default of `--max-joints` for `gen`, `params`, `graph` and `eval --generated`, whose derivations grow with
+/// about the fourth power of the number of joints (measured on general chains in a debug build on 2 busy cores: 6 s
+/// at 10 joints, 1–2 min at 20; a release build is about 10 times faster).
 pub const DEFAULT_MAX_JOINTS: usize = 40;
 
 /// The default of `--max-joints` for `eval`, whose recursions are cheaper (0.1 s at 10 joints, 15 s at 40 in a debug

@@ -1,10 +1,13 @@
 //! `symdyn eval`: the model evaluated at one state with the description's parameters, by the Newton–Euler
-//! recursions of [`NumericModel`] (nothing is expanded, so any chain length is fast).
+//! recursions of [`NumericModel`] (nothing is expanded, so any chain length is fast), or with `--generated` every
+//! generated function evaluated on its expression graph ([`Built::evaluate_all`]: the values the emitted Rust
+//! computes).
 
 use std::io::Write;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
+use symdyn::codegen::{Built, build};
 use symdyn::dynamics::NumericModel;
 use symdyn::robot::Robot;
 
@@ -16,9 +19,10 @@ pub struct EvalArgs {
     /// The robot.
     #[command(flatten)]
     pub robot: RobotArgs,
-    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints).
-    #[arg(long, value_name = "N", default_value_t = crate::args::DEFAULT_MAX_JOINTS_EVAL)]
-    pub max_joints: usize,
+    /// Refuse a robot with more than N joints (the time grows with about the fourth power of the number of joints)
+    /// [default: 100, or 40 with --generated].
+    #[arg(long, value_name = "N")]
+    pub max_joints: Option<usize>,
     /// Joint positions, comma-separated, one per joint (rad or m), e.g. `--q=-0.1,0.2,0`.
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
@@ -34,6 +38,15 @@ pub struct EvalArgs {
     /// Evaluate the rigid-body model only: armature and friction are left out.
     #[arg(long)]
     pub no_drives: bool,
+    /// Evaluate every generated function (`symdyn gen`'s code, on its expression graph) instead of the numeric
+    /// recursions: the base parameters from the description's standard parameters through `base_parameters`, the
+    /// regressor at qrd = qd, qrdd = qdd, the forward dynamics at --tau.
+    #[arg(long)]
+    pub generated: bool,
+    /// With --generated: the joint torques of the forward dynamics and its derivatives, comma-separated [default:
+    /// the generated inverse dynamics at q, qd, qdd, so that the forward dynamics gives qdd back].
+    #[arg(long, value_name = "TAU", allow_hyphen_values = true, requires = "generated")]
+    pub tau: Option<String>,
 }
 
 /// The evaluated model, also the JSON output.
@@ -55,10 +68,18 @@ pub struct Evaluation {
 pub fn run(args: &EvalArgs, out: &mut impl Write) -> Result<()> {
     let loaded = args.robot.load()?;
     let robot = if args.no_drives { loaded.without_drives() } else { loaded };
-    crate::args::check_chain_length(&robot, args.max_joints, "the evaluation")?;
+    let default_limit =
+        if args.generated { crate::args::DEFAULT_MAX_JOINTS } else { crate::args::DEFAULT_MAX_JOINTS_EVAL };
+    let what = if args.generated { "the generated functions" } else { "the evaluation" };
+    crate::args::check_chain_length(&robot, args.max_joints.unwrap_or(default_limit), what)?;
     let q = joint_vector("--q", &args.q, &robot)?;
     let qd = joint_vector("--qd", &args.qd, &robot)?;
     let qdd = joint_vector("--qdd", &args.qdd, &robot)?;
+    if args.generated {
+        let tau = args.tau.as_deref().map(|t| joint_vector("--tau", t, &robot)).transpose()?;
+        let built = build(&robot).with_context(|| format!("cannot build the generated model of `{}`", robot.name))?;
+        return run_generated(&robot, &built, [&q, &qd, &qdd], tau.as_deref(), args.json, out);
+    }
     let model = NumericModel::new(&robot).with_context(|| format!("cannot set up the model of `{}`", robot.name))?;
     let evaluation = evaluate(&model, &q, &qd, &qdd).with_context(|| format!("cannot evaluate `{}`", robot.name))?;
     if args.json {
@@ -68,6 +89,55 @@ pub fn run(args: &EvalArgs, out: &mut impl Write) -> Result<()> {
         write_text(&robot, &q, &qd, &qdd, &evaluation, out)?;
     }
     Ok(())
+}
+
+/// Evaluates and prints every generated function of `built` at `[q, qd, qdd]` (and `tau`).
+fn run_generated(
+    robot: &Robot,
+    built: &Built,
+    [q, qd, qdd]: [&[f64]; 3],
+    tau: Option<&[f64]>,
+    json: bool,
+    out: &mut impl Write,
+) -> Result<()> {
+    let evaluation = built
+        .evaluate_all(q, qd, qdd, tau)
+        .with_context(|| format!("cannot evaluate the generated functions of `{}`", robot.name))?;
+    if let Some((function, k, x)) = evaluation.first_non_finite() {
+        anyhow::bail!(
+            "{function}, entry {k} (row-major, from 0) is not finite ({x}, an overflow) at this state: the values of \
+             --q, --qd, --qdd, --tau or of the description are too large"
+        );
+    }
+    if json {
+        serde_json::to_writer(&mut *out, &evaluation)?;
+        writeln!(out)?;
+        return Ok(());
+    }
+    let i = &evaluation.inputs;
+    writeln!(out, "robot: {}, {} joints, {} base parameters (generated functions)", robot.name, q.len(), i.beta.len())?;
+    for (name, values) in [("q", &i.q), ("qd", &i.qd), ("qdd", &i.qdd), ("tau", &i.tau), ("beta", &i.beta)] {
+        writeln!(out, "  {name:<28} {}", list(values))?;
+    }
+    writeln!(out)?;
+    for (name, value) in &evaluation.functions {
+        writeln!(out, "  {name:<28} {}", list(&value.flat()))?;
+    }
+    writeln!(out)?;
+    writeln!(
+        out,
+        "every matrix row-major; tau of the forward dynamics {}",
+        match tau {
+            Some(_) => "as given",
+            None => "= inverse_dynamics(q, qd, qdd)",
+        }
+    )?;
+    Ok(())
+}
+
+/// A compact list: scientific notation with 6 decimals, comma-separated (zero without a sign).
+fn list(values: &[f64]) -> String {
+    values.iter().map(|&x| format!("{:.6e}", if x == 0.0 { 0.0 } else { x })).collect::<Vec<_>>().join(", ")
 }
 
 /// Evaluates `H`, `C q̇`, `D` and `τ` with the model's own parameter values.

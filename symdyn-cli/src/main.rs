@@ -46,7 +46,8 @@ enum Command {
     List,
     /// Print the symbolic model: inertia terms D_ij, Christoffel terms D_ijk, gravity D_i, regressor Y.
     Inspect(inspect::InspectArgs),
-    /// Evaluate the model at one state: mass matrix, Coriolis and gravity torques, inverse dynamics.
+    /// Evaluate the model at one state: mass matrix, Coriolis and gravity torques, inverse dynamics; with
+    /// --generated every generated function.
     Eval(eval::EvalArgs),
     /// Generate the model as nonrecursive Rust (inverse dynamics, H, C, D, regressor, forward dynamics).
     Gen(generate::GenArgs),

@@ -119,6 +119,99 @@ fn eval_text_output_has_every_section() {
     }
 }
 
+/// The functions of every generated model, as `symdyn gen` emits them.
+const GENERATED_FUNCTIONS: [&str; 13] = [
+    "base_parameters",
+    "coriolis_matrix",
+    "forward_dynamics",
+    "forward_dynamics_derivatives",
+    "gravity_torques",
+    "inverse_dynamics",
+    "inverse_dynamics_derivatives",
+    "link_poses",
+    "mass_matrix",
+    "slotine_li_regressor",
+    "tip_jacobian",
+    "tip_jacobian_dot_qd",
+    "tip_pose",
+];
+
+/// A SCARA state with every velocity nonzero.
+const SCARA: [&str; 3] = ["0.1,0.2,0.05,0.3", "1,-1,0.5,2", "-0.7,0.4,1.3,0.2"];
+
+/// Runs `eval scara --json` at [`SCARA`] with `extra` options.
+fn scara_json(extra: &[&str]) -> serde_json::Value {
+    let [q, qd, qdd] = SCARA;
+    let mut args = vec!["eval", "scara", "--q", q, "--qd", qd, "--qdd", qdd, "--json"];
+    args.extend_from_slice(extra);
+    let out = symdyn(&args);
+    assert!(out.status.success(), "eval failed:\n{}", stderr(&out));
+    serde_json::from_str(&stdout(&out)).unwrap_or_else(|e| panic!("stdout is not one JSON value ({e})"))
+}
+
+/// Every number of a JSON value of nested arrays, in order.
+fn flat(value: &serde_json::Value) -> Vec<f64> {
+    match value {
+        serde_json::Value::Array(items) => items.iter().flat_map(flat).collect(),
+        x => vec![x.as_f64().unwrap_or_else(|| panic!("not a number: {x}"))],
+    }
+}
+
+#[test]
+fn eval_generated_json_has_every_function_and_its_torque_is_the_numeric_one() {
+    for extra in [&[][..], &["--no-drives"][..]] {
+        let generated = scara_json(&[extra, &["--generated"]].concat());
+        let keys: Vec<&String> = generated.as_object().expect("an object").keys().collect();
+        assert_eq!(keys, ["functions", "inputs"], "top-level keys {extra:?}");
+        let functions = generated["functions"].as_object().expect("`functions` is an object");
+        assert_eq!(functions.keys().collect::<Vec<_>>(), GENERATED_FUNCTIONS, "the function names {extra:?}");
+        let numeric = scara_json(extra);
+        let what = format!("generated vs numeric {extra:?}");
+        assert_close(&flat(&functions["inverse_dynamics"]), &numbers(&numeric, "tau"), 1e-10, &format!("tau, {what}"));
+        assert_close(&flat(&functions["mass_matrix"]), &flat(&numeric["mass_matrix"]), 1e-10, &format!("H, {what}"));
+        assert_close(&flat(&functions["gravity_torques"]), &numbers(&numeric, "gravity"), 1e-10, &format!("D, {what}"));
+        // The forward dynamics runs at the inverse dynamics' torque, so it gives q̈ back; Y_b β is τ.
+        let inputs = &generated["inputs"];
+        assert_eq!(flat(&inputs["tau"]), flat(&functions["inverse_dynamics"]), "the forward dynamics' tau");
+        assert_close(&flat(&functions["forward_dynamics"]), &parse_list(SCARA[2]), 1e-10, "forward_dynamics");
+        let y = flat(&functions["slotine_li_regressor"]);
+        let beta = flat(&inputs["beta"]);
+        let y_beta: Vec<f64> =
+            y.chunks(beta.len()).map(|row| row.iter().zip(&beta).map(|(a, b)| a * b).sum()).collect();
+        assert_close(&y_beta, &numbers(&numeric, "tau"), 1e-10, &format!("Y_b β, {what}"));
+        assert_eq!(beta, flat(&functions["base_parameters"]), "β is base_parameters(π)");
+    }
+    // The rigid model has fewer base parameters than the one with its drive terms.
+    let rigid = flat(&scara_json(&["--generated", "--no-drives"])["inputs"]["beta"]).len();
+    assert!(rigid < flat(&scara_json(&["--generated"])["inputs"]["beta"]).len(), "--no-drives drops drive parameters");
+}
+
+#[test]
+fn eval_generated_takes_tau_and_lists_every_function_as_text() {
+    let [q, qd, qdd] = SCARA;
+    let tau = "1,-2,0.5,0.1";
+    let given = scara_json(&["--generated", "--tau", tau]);
+    assert_eq!(flat(&given["inputs"]["tau"]), parse_list(tau));
+    // H q̈ + C q̇ + D + drives = τ at the returned q̈: the inverse dynamics there gives τ back.
+    let qdd_out = flat(&given["functions"]["forward_dynamics"]);
+    let qdd_text = qdd_out.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",");
+    let back = symdyn(&["eval", "scara", "--q", q, "--qd", qd, "--qdd", &qdd_text, "--json"]);
+    assert!(back.status.success(), "eval failed:\n{}", stderr(&back));
+    let back: serde_json::Value = serde_json::from_str(&stdout(&back)).expect("JSON");
+    assert_close(&numbers(&back, "tau"), &parse_list(tau), 1e-10, "inverse dynamics at the forward dynamics' q̈");
+
+    let out = symdyn(&["eval", "scara", "--q", q, "--qd", qd, "--qdd", qdd, "--generated"]);
+    assert!(out.status.success(), "eval failed:\n{}", stderr(&out));
+    let text = stdout(&out);
+    for word in GENERATED_FUNCTIONS.iter().chain(&["beta", "tau"]) {
+        assert!(text.contains(word), "text output should contain `{word}`:\n{text}");
+    }
+    let out = symdyn(&["eval", "scara", "--q", q, "--qd", qd, "--qdd", qdd, "--tau", tau]);
+    assert_eq!(out.status.code(), Some(2), "--tau without --generated is a usage error:\n{}", stderr(&out));
+    let out = symdyn(&["eval", "scara", "--q", q, "--qd", qd, "--qdd", qdd, "--generated", "--tau", "1,2"]);
+    assert_fails_with(&out, &["--tau", "2 values"]);
+}
+
 #[test]
 fn inspect_scara_prints_inertia_terms() {
     let out = symdyn(&["inspect", "scara"]);

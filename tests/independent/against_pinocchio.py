@@ -12,11 +12,14 @@ Two symdyn evaluations at each state:
   (pin.crba), the gravity torques D (pin.computeGeneralizedGravity) and C(q, qd) qd (pin.nonLinearEffects - D);
 - `symdyn eval --generated --json`, every generated function evaluated on its expression graph (the values of the
   emitted Rust): inverse_dynamics, mass_matrix, gravity_torques and coriolis_matrix . qd as above; forward_dynamics
-  (pin.aba at the same tau, the generated inverse dynamics at the state); tip_pose (data.oMf of the tip link frame,
+  (pin.aba at the same tau, the generated inverse dynamics at the state; scored in torque space, H (qdd - qdd_pin)
+  relative to the largest entry of tau, since solving with H multiplies the models' differences by its condition
+  number); tip_pose (data.oMf of the tip link frame,
   relative to the base link frame); tip_jacobian (pin.computeFrameJacobian, LOCAL_WORLD_ALIGNED, rotated into the
   base-link frame; rows linear then angular); tip_jacobian_dot_qd (pin.getFrameClassicalAcceleration at qdd = 0,
   LOCAL_WORLD_ALIGNED, rotated likewise); inverse_dynamics_derivatives (pin.computeRNEADerivatives: dtau/dq,
-  dtau/dqd) and forward_dynamics_derivatives (pin.computeABADerivatives: dqdd/dq, dqdd/dqd and Minv).
+  dtau/dqd) and forward_dynamics_derivatives (pin.computeABADerivatives: dqdd/dq, dqdd/dqd and Minv, each scored
+  as H times it, like the forward dynamics).
 The tip is the --tip link frame (links after the last movable joint merged, their fixed origins composed into the
 tool transform), or the only leaf link.
 
@@ -33,9 +36,8 @@ import numpy as np
 import pinocchio as pin
 
 TOLERANCE = 1e-9
-# The forward dynamics and the derivatives: solving with H multiplies the two models' differences (up to 5e-11 in tau
-# where a file writes right angles to 10 digits) by H's condition number.
-TOLERANCE_LOOSE = 1e-8
+# The derivatives (forward mode through the Newton-Euler graph, against Pinocchio's analytic recursions).
+TOLERANCE_DERIVATIVES = 1e-8
 STATES = 10
 # Of the STATES, how many also evaluate the generated functions (each call builds the expression graph).
 GENERATED_STATES = 10
@@ -145,7 +147,7 @@ def symmetric(upper):
 # The columns of the table: the numeric `symdyn eval`, then the generated functions.
 NUMERIC = ["tau", "H", "D", "Cqd"]
 GENERATED = ["tau", "H", "D", "Cqd", "FD", "pose", "J", "Jdqd", "dID", "dFD"]
-LOOSE = {"FD", "dID", "dFD"}
+DERIVATIVES = {"dID", "dFD"}
 
 
 def generated_errors(got, model, data, qp, vp, idx, base_frame, tip_frame):
@@ -164,8 +166,14 @@ def generated_errors(got, model, data, qp, vp, idx, base_frame, tip_frame):
         "H": relative(f["mass_matrix"], symmetric(pin.crba(model, data, qp))[ix]),
         "D": relative(f["gravity_torques"], g),
         "Cqd": relative(np.asarray(f["coriolis_matrix"]) @ qd, nle - g),
-        "FD": relative(f["forward_dynamics"], pin.aba(model, data, qp, vp, tau_in)[idx]),
     }
+    # Solving with H multiplies the two models' differences by its condition number (a plain relative error of qdd
+    # of 5e-8 at cond(H) = 3000 on the Kinova, where tau differs by 3e-12): what solves with H is scored in torque
+    # space with Pinocchio's H, the forward dynamics as H (qdd - qdd_pin) relative to the largest entry of tau, the
+    # derivatives as H x against H x_pin.
+    h = symmetric(pin.crba(model, data, qp))[ix]
+    residual = h @ (np.asarray(f["forward_dynamics"]) - pin.aba(model, data, qp, vp, tau_in)[idx])
+    e["FD"] = float(np.max(np.abs(residual)) / max(np.max(np.abs(tau_in)), 1e-300))
     # Kinematics of the tip, in the base-link frame.
     pin.forwardKinematics(model, data, qp, vp, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
@@ -181,8 +189,8 @@ def generated_errors(got, model, data, qp, vp, idx, base_frame, tip_frame):
     want = np.concatenate([dtau_dq[ix].ravel(), dtau_dv[ix].ravel()])
     e["dID"] = relative(np.ravel(f["inverse_dynamics_derivatives"]), want)
     ddq_dq, ddq_dv, minv = pin.computeABADerivatives(model, data, qp, vp, tau_in)
-    want = np.concatenate([ddq_dq[ix].ravel(), ddq_dv[ix].ravel(), symmetric(minv)[ix].ravel()])
-    e["dFD"] = relative(np.ravel(f["forward_dynamics_derivatives"]), want)
+    want = [ddq_dq[ix], ddq_dv[ix], symmetric(minv)[ix]]
+    e["dFD"] = relative([h @ np.asarray(m) for m in f["forward_dynamics_derivatives"]], [h @ m for m in want])
     return e
 
 
@@ -230,9 +238,9 @@ def check(symdyn, root, file, base, tip, rng):
 def failing(numeric, generated):
     """Whether any column exceeds its tolerance."""
     worst = max(numeric.values())
-    worst_generated = max(v for k, v in generated.items() if k not in LOOSE)
-    worst_loose = max(generated[k] for k in LOOSE)
-    return worst > TOLERANCE or worst_generated > TOLERANCE or worst_loose > TOLERANCE_LOOSE
+    worst_generated = max(v for k, v in generated.items() if k not in DERIVATIVES)
+    worst_derivative = max(generated[k] for k in DERIVATIVES)
+    return worst > TOLERANCE or worst_generated > TOLERANCE or worst_derivative > TOLERANCE_DERIVATIVES
 
 
 def main():
@@ -265,7 +273,7 @@ def main():
         print(f"{label:<{width}} {dof:>3} {values}{mark}")
     print(
         f"largest error relative to the largest entry over {STATES} states ({GENERATED_STATES} for the generated "
-        f"functions); tolerance {TOLERANCE:.0e}, {TOLERANCE_LOOSE:.0e} for FD, dID, dFD"
+        f"functions; FD and dFD in torque space); tolerance {TOLERANCE:.0e}, {TOLERANCE_DERIVATIVES:.0e} for dID, dFD"
     )
     sys.exit(1 if failed else 0)
 
