@@ -27,17 +27,8 @@ fn substitute(g: &mut Graph, outputs: &[Id], replace: impl Fn(Input) -> Option<I
     let mut new: std::collections::HashMap<Id, Id> = std::collections::HashMap::with_capacity(order.len());
     for id in order {
         let value = match g.node(id) {
-            Node::Const(_) => id,
             Node::Input(i) => replace(i).unwrap_or(id),
-            Node::Add(a, b) => g.add(new[&a], new[&b]),
-            Node::Sub(a, b) => g.sub(new[&a], new[&b]),
-            Node::Mul(a, b) => g.mul(new[&a], new[&b]),
-            Node::Div(a, b) => g.div(new[&a], new[&b]),
-            Node::Neg(a) => g.neg(new[&a]),
-            Node::Sin(a) => g.sin(new[&a]),
-            Node::Cos(a) => g.cos(new[&a]),
-            Node::Sqrt(a) => g.sqrt(new[&a]),
-            Node::Sign(a) => g.sign(new[&a]),
+            _ => g.rebuild(id, |a| new[&a]),
         };
         new.insert(id, value);
     }

@@ -74,7 +74,7 @@ impl Tape {
 
 /// The arguments of generated functions, by name; a function reads the ones it takes (see its `args`), and the
 /// others may stay empty.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct Inputs {
     /// Joint positions `q`.
     pub q: Vec<f64>,
@@ -215,33 +215,13 @@ fn shaped(output: &Output, values: &[f64]) -> Value {
 /// Every generated function evaluated at one state ([`Built::evaluate_all`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Evaluation {
-    /// The arguments the functions were called with.
-    pub inputs: EvaluationInputs,
+    /// The arguments the functions were called with: the regressor's `qrd`, `qrdd` are `qd`, `qdd` (so that `Y_b β`
+    /// is the inverse dynamics), `tau` is the given one or the generated inverse dynamics at `(q, qd, qdd)` (then the
+    /// forward dynamics gives `qdd` back), `beta` the generated `base_parameters` of the standard parameters `pi`.
+    pub inputs: Inputs,
     /// Per function name (as in the generated code), its result: vectors, row-major matrices, and for the link
     /// poses and the derivative functions a list of matrices (`(∂τ/∂q, ∂τ/∂q̇)`, `(∂q̈/∂q, ∂q̈/∂q̇, H⁻¹)`).
     pub functions: BTreeMap<String, Value>,
-}
-
-/// The arguments of [`Evaluation`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct EvaluationInputs {
-    /// Joint positions.
-    pub q: Vec<f64>,
-    /// Joint velocities.
-    pub qd: Vec<f64>,
-    /// Joint accelerations.
-    pub qdd: Vec<f64>,
-    /// The regressor's reference velocities: `qd`, so that `Y_b β` is the inverse dynamics.
-    pub qrd: Vec<f64>,
-    /// The regressor's reference accelerations: `qdd`.
-    pub qrdd: Vec<f64>,
-    /// The forward dynamics' torques: given, or the generated inverse dynamics at `(q, qd, qdd)` (then the forward
-    /// dynamics gives `qdd` back).
-    pub tau: Vec<f64>,
-    /// The base parameters: the generated `base_parameters` of the description's standard parameters.
-    pub beta: Vec<f64>,
-    /// The description's standard parameters.
-    pub pi: Vec<f64>,
 }
 
 impl Evaluation {
@@ -309,7 +289,6 @@ impl Built {
             .iter()
             .map(|f| Ok((f.name.to_string(), self.evaluate_shaped(f.name, &inputs)?)))
             .collect::<Result<_, EvaluateError>>()?;
-        let Inputs { q, qd, qdd, qrd, qrdd, tau, beta, pi } = inputs;
-        Ok(Evaluation { inputs: EvaluationInputs { q, qd, qdd, qrd, qrdd, tau, beta, pi }, functions })
+        Ok(Evaluation { inputs, functions })
     }
 }

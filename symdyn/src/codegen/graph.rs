@@ -122,6 +122,23 @@ impl Graph {
         self.nodes[id.0 as usize]
     }
 
+    /// The node `id` rebuilt through the folding constructors with its operands replaced by `map` (a constant or an
+    /// input is itself), so that the result is hash-consed with the rest of the graph.
+    pub fn rebuild(&mut self, id: Id, map: impl Fn(Id) -> Id) -> Id {
+        match self.node(id) {
+            Node::Const(_) | Node::Input(_) => id,
+            Node::Add(a, b) => self.add(map(a), map(b)),
+            Node::Sub(a, b) => self.sub(map(a), map(b)),
+            Node::Mul(a, b) => self.mul(map(a), map(b)),
+            Node::Div(a, b) => self.div(map(a), map(b)),
+            Node::Neg(a) => self.neg(map(a)),
+            Node::Sin(a) => self.sin(map(a)),
+            Node::Cos(a) => self.cos(map(a)),
+            Node::Sqrt(a) => self.sqrt(map(a)),
+            Node::Sign(a) => self.sign(map(a)),
+        }
+    }
+
     /// Number of nodes (reachable or not).
     pub fn len(&self) -> usize {
         self.nodes.len()
@@ -483,12 +500,9 @@ impl Graph {
                     split.entry(p).and_modify(|e| *e = None).or_insert(if single { Some((x, y)) } else { None });
                     p
                 }
-                Node::Div(a, b) => self.div(memo[&a], memo[&b]),
-                Node::Neg(a) => self.neg(memo[&a]),
-                Node::Sin(a) => self.sin(memo[&a]),
-                Node::Cos(a) => self.cos(memo[&a]),
-                Node::Sqrt(a) => self.sqrt(memo[&a]),
-                Node::Sign(a) => self.sign(memo[&a]),
+                Node::Div(..) | Node::Neg(_) | Node::Sin(_) | Node::Cos(_) | Node::Sqrt(_) | Node::Sign(_) => {
+                    self.rebuild(id, |a| memo[&a])
+                }
             };
             memo.insert(id, new);
         }

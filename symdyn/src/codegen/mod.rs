@@ -73,7 +73,7 @@ use builders::{JointSignals, LinkParameters};
 use emit::{Arg, Function, MathLib, Output};
 use graph::{Graph, Id, Input, OpCount};
 
-pub use evaluate::{EvaluateError, Evaluation, EvaluationInputs, FunctionTape, Inputs, Tape, Value};
+pub use evaluate::{EvaluateError, Evaluation, FunctionTape, Inputs, Tape, Value};
 
 /// Options of the generator.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
