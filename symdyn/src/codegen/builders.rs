@@ -17,7 +17,8 @@ pub type V3 = [Id; 3];
 /// A 3 × 3 matrix of nodes, row-major.
 pub type M3 = [[Id; 3]; 3];
 
-fn cross(g: &mut Graph, a: &V3, b: &V3) -> V3 {
+/// `a × b`.
+pub(super) fn cross(g: &mut Graph, a: &V3, b: &V3) -> V3 {
     let x = {
         let p = g.mul(a[1], b[2]);
         let q = g.mul(a[2], b[1]);
@@ -36,11 +37,18 @@ fn cross(g: &mut Graph, a: &V3, b: &V3) -> V3 {
     [x, y, z]
 }
 
-fn add3(g: &mut Graph, a: &V3, b: &V3) -> V3 {
+/// `a + b`.
+pub(super) fn add3(g: &mut Graph, a: &V3, b: &V3) -> V3 {
     [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
 }
 
-fn scale3(g: &mut Graph, s: Id, a: &V3) -> V3 {
+/// `a − b`.
+pub(super) fn sub3(g: &mut Graph, a: &V3, b: &V3) -> V3 {
+    [g.sub(a[0], b[0]), g.sub(a[1], b[1]), g.sub(a[2], b[2])]
+}
+
+/// `s a`.
+pub(super) fn scale3(g: &mut Graph, s: Id, a: &V3) -> V3 {
     [g.mul(s, a[0]), g.mul(s, a[1]), g.mul(s, a[2])]
 }
 

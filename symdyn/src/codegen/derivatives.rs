@@ -92,14 +92,7 @@ fn gradient(g: &mut Graph, output: Id, wrt: &[Input]) -> Vec<Id> {
     let mut pending: HashMap<Id, Vec<(Id, Id)>> = HashMap::new();
     for &id in order.iter().rev() {
         if let Some(list) = pending.remove(&id) {
-            let mut groups: Vec<(Id, Vec<Id>)> = Vec::new();
-            for (a, u) in list {
-                match groups.iter_mut().find(|(x, _)| *x == a) {
-                    Some((_, v)) => v.push(u),
-                    None => groups.push((a, vec![u])),
-                }
-            }
-            for (a, us) in groups {
+            for (a, us) in grouped(list) {
                 let s = g.sum(&us);
                 let v = g.mul(a, s);
                 acc(g, &mut adj, id, v);
@@ -173,14 +166,7 @@ fn gradient(g: &mut Graph, output: Id, wrt: &[Input]) -> Vec<Id> {
             let mut total = inputs.get(i).copied().unwrap_or(zero);
             // Grouped by adjoint, in the order of first appearance.
             let list = terms.remove(i).unwrap_or_default();
-            let mut groups: Vec<(Id, Vec<(bool, Id)>)> = Vec::new();
-            for (a, positive, partner) in list {
-                match groups.iter_mut().find(|(x, _)| *x == a) {
-                    Some((_, v)) => v.push((positive, partner)),
-                    None => groups.push((a, vec![(positive, partner)])),
-                }
-            }
-            for (a, parts) in groups {
+            for (a, parts) in grouped(list.into_iter().map(|(a, positive, partner)| (a, (positive, partner)))) {
                 let pos: Vec<Id> = parts.iter().filter(|p| p.0).map(|p| p.1).collect();
                 let neg: Vec<Id> = parts.iter().filter(|p| !p.0).map(|p| p.1).collect();
                 let (p, m) = (g.sum(&pos), g.sum(&neg));
@@ -191,6 +177,18 @@ fn gradient(g: &mut Graph, output: Id, wrt: &[Input]) -> Vec<Id> {
             total
         })
         .collect()
+}
+
+/// `(adjoint, item)` pairs grouped by adjoint, in the order of each adjoint's first appearance.
+fn grouped<T>(list: impl IntoIterator<Item = (Id, T)>) -> Vec<(Id, Vec<T>)> {
+    let mut groups: Vec<(Id, Vec<T>)> = Vec::new();
+    for (a, item) in list {
+        match groups.iter_mut().find(|(x, _)| *x == a) {
+            Some((_, v)) => v.push(item),
+            None => groups.push((a, vec![item])),
+        }
+    }
+    groups
 }
 
 /// A joint's derivative column of `∂τ/∂x` (`x = q` or `q̇`, `wrt` = `x_j`) by forward mode: the link wrenches'
@@ -239,12 +237,11 @@ impl ForwardColumns<'_> {
 }
 
 fn add_wrench(g: &mut Graph, a: &(V3, V3), b: &(V3, V3)) -> (V3, V3) {
-    (std::array::from_fn(|c| g.add(a.0[c], b.0[c])), std::array::from_fn(|c| g.add(a.1[c], b.1[c])))
+    (builders::add3(g, &a.0, &b.0), builders::add3(g, &a.1, &b.1))
 }
 
 /// `(∂τ/∂q, ∂τ/∂q̇)` of the inverse dynamics with drive terms, `[i][j] = ∂τ_i/∂x_j`, at joint velocities `qd`
-/// (inputs) and accelerations `qdd` (any nodes: the inputs `Qdd`, or the forward dynamics' result, which is then
-/// held fixed: the derivative is the partial one at that `q̈`).
+/// (inputs) and the input accelerations `Qdd` ([`at_accelerations`] moves them to other accelerations).
 ///
 /// Both are formed, and the one that takes fewer operations once factored is kept: forward mode
 /// ([`ForwardColumns`], one pass per `q_j` and one per `q̇_j`, each through the links from `j` on) and reverse mode
@@ -257,7 +254,6 @@ pub fn inverse_dynamics_derivatives(
     motions: &[JointMotion],
     params: &LinkParameters,
     qd: &[Id],
-    qdd: &[Id],
     gravity: [f64; 3],
 ) -> (Vec<Vec<Id>>, Vec<Vec<Id>>) {
     let n = motions.len();
@@ -294,23 +290,20 @@ pub fn inverse_dynamics_derivatives(
         let factored = g.factor(&all);
         g.count(&factored).total
     };
-    let (dq, dqd) = if cost(&reverse_mode) <= cost(&forward_mode) { reverse_mode } else { forward_mode };
-    if qdd == qdd_in.as_slice() {
-        return (dq, dqd);
-    }
-    let at_qdd = |g: &mut Graph, m: Vec<Vec<Id>>| -> Vec<Vec<Id>> {
-        m.iter()
-            .map(|row| {
-                substitute(g, row, |i| match i {
-                    Input::Qdd(k) => Some(qdd[k]),
-                    _ => None,
-                })
+    if cost(&reverse_mode) <= cost(&forward_mode) { reverse_mode } else { forward_mode }
+}
+
+/// The matrix `m` of expressions in the input accelerations `Qdd` with those replaced by the nodes `qdd` (the
+/// forward dynamics' result, held fixed: the derivative stays the partial one at that `q̈`).
+pub fn at_accelerations(g: &mut Graph, m: &[Vec<Id>], qdd: &[Id]) -> Vec<Vec<Id>> {
+    m.iter()
+        .map(|row| {
+            substitute(g, row, |i| match i {
+                Input::Qdd(k) => Some(qdd[k]),
+                _ => None,
             })
-            .collect()
-    };
-    let dq = at_qdd(g, dq);
-    let dqd = at_qdd(g, dqd);
-    (dq, dqd)
+        })
+        .collect()
 }
 
 /// `H⁻¹` by the unrolled LDLᵀ of [`builders::ldlt_solve`] solved for the identity's columns; only the lower

@@ -31,21 +31,7 @@ impl Tape {
             slot[id.0 as usize] = k as u32;
         }
         let s = |id: Id| Id(slot[id.0 as usize]);
-        let steps = order
-            .iter()
-            .map(|&id| match graph.node(id) {
-                n @ (Node::Const(_) | Node::Input(_)) => n,
-                Node::Add(a, b) => Node::Add(s(a), s(b)),
-                Node::Sub(a, b) => Node::Sub(s(a), s(b)),
-                Node::Mul(a, b) => Node::Mul(s(a), s(b)),
-                Node::Div(a, b) => Node::Div(s(a), s(b)),
-                Node::Neg(a) => Node::Neg(s(a)),
-                Node::Sin(a) => Node::Sin(s(a)),
-                Node::Cos(a) => Node::Cos(s(a)),
-                Node::Sqrt(a) => Node::Sqrt(s(a)),
-                Node::Sign(a) => Node::Sign(s(a)),
-            })
-            .collect();
+        let steps = order.iter().map(|&id| graph.node(id).with_operands(s)).collect();
         Tape { steps, outputs: outputs.iter().map(|&o| slot[o.0 as usize] as usize).collect() }
     }
 

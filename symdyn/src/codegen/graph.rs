@@ -59,6 +59,24 @@ pub enum Node {
     Sign(Id),
 }
 
+impl Node {
+    /// The same operation on the operands `map` gives (a constant or an input is itself).
+    pub fn with_operands(self, map: impl Fn(Id) -> Id) -> Node {
+        match self {
+            Node::Const(_) | Node::Input(_) => self,
+            Node::Add(a, b) => Node::Add(map(a), map(b)),
+            Node::Sub(a, b) => Node::Sub(map(a), map(b)),
+            Node::Mul(a, b) => Node::Mul(map(a), map(b)),
+            Node::Div(a, b) => Node::Div(map(a), map(b)),
+            Node::Neg(a) => Node::Neg(map(a)),
+            Node::Sin(a) => Node::Sin(map(a)),
+            Node::Cos(a) => Node::Cos(map(a)),
+            Node::Sqrt(a) => Node::Sqrt(map(a)),
+            Node::Sign(a) => Node::Sign(map(a)),
+        }
+    }
+}
+
 /// The hash key of a node (constants by their bit pattern, so that `-0.0` and `0.0` are told apart only where they
 /// are never created: every zero is folded to `Const(0.0)`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

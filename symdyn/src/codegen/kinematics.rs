@@ -19,15 +19,11 @@
 //! offsets of the pose and costs less than the other way, `Σ_k ∂(J q̇)/∂q_k q̇_k` by [`Graph::derivative`]
 //! (PUMA 560: 216 against 356 operations; Panda: 306 against 1075; a unit test compares both).
 
+use super::builders::{M3, V3, add3, cross, scale3, sub3};
 use super::graph::{Graph, Id, Input};
 use crate::kinematics::joint_frames::JointFrame;
 use crate::kinematics::transform::Transform;
 use crate::robot::JointKind;
-
-/// A 3-vector of nodes.
-type V3 = [Id; 3];
-/// A 3 × 3 matrix of nodes, row-major.
-type M3 = [[Id; 3]; 3];
 
 /// The kinematic outputs of a chain.
 #[derive(Debug, Clone)]
@@ -40,27 +36,6 @@ pub(crate) struct ChainKinematics {
     pub(crate) tip_jacobian: Vec<Vec<Id>>,
     /// `J̇ q̇`, 6 entries.
     pub(crate) tip_jacobian_dot_qd: Vec<Id>,
-}
-
-fn cross(g: &mut Graph, a: &V3, b: &V3) -> V3 {
-    let term = |g: &mut Graph, i: usize, j: usize| {
-        let p = g.mul(a[i], b[j]);
-        let q = g.mul(a[j], b[i]);
-        g.sub(p, q)
-    };
-    [term(g, 1, 2), term(g, 2, 0), term(g, 0, 1)]
-}
-
-fn add3(g: &mut Graph, a: &V3, b: &V3) -> V3 {
-    [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
-}
-
-fn sub3(g: &mut Graph, a: &V3, b: &V3) -> V3 {
-    [g.sub(a[0], b[0]), g.sub(a[1], b[1]), g.sub(a[2], b[2])]
-}
-
-fn scale3(g: &mut Graph, s: Id, a: &V3) -> V3 {
-    [g.mul(s, a[0]), g.mul(s, a[1]), g.mul(s, a[2])]
 }
 
 /// `m v` for a node matrix and a numeric vector.

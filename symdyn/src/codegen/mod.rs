@@ -301,10 +301,9 @@ pub fn build(robot: &Robot) -> Result<Built, CodegenError> {
     // Kinematics of the description's link frames and of the tip.
     let kin = kinematics::chain_kinematics(&mut g, &chain, &robot.tool, &q_d);
     // Derivatives of the inverse dynamics (at the input q̈) and of the forward dynamics (at q̈ = FD(q, q̇, τ)).
-    let (dtau_dq, dtau_dqd) =
-        derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, &q_dd, gravity);
-    let (fd_dtau_dq, fd_dtau_dqd) =
-        derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, &qdd_out, gravity);
+    let (dtau_dq, dtau_dqd) = derivatives::inverse_dynamics_derivatives(&mut g, &motions, &params, &q_d, gravity);
+    let fd_dtau_dq = derivatives::at_accelerations(&mut g, &dtau_dq, &qdd_out);
+    let fd_dtau_dqd = derivatives::at_accelerations(&mut g, &dtau_dqd, &qdd_out);
     let hinv = derivatives::inverse_inertia(&mut g, &h);
     let (dqdd_dq, dqdd_dqd) = derivatives::forward_dynamics_derivatives(&mut g, &hinv, &fd_dtau_dq, &fd_dtau_dqd);
 

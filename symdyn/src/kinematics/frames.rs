@@ -1,5 +1,6 @@
 //! Numeric frames of a description: the transform of each joint at a position, the joint axes, the link frames in
-//! the base frame, the tip frame and its geometric Jacobian, and a joint's transform rewritten as a general frame (what locking a joint folds into the next).
+//! the base frame, the tip frame and its geometric Jacobian, and a joint's transform rewritten as a general frame
+//! (what locking a joint folds into the next).
 //! Exact (0, ±1) where the description's angles are multiples of π/2.
 
 use super::transform::exact_sin_cos;
@@ -76,7 +77,12 @@ pub fn link_frames(robot: &Robot, q: &[f64]) -> Vec<Transform> {
 
 /// The transform from the base frame to the tip frame at `q`: the last link frame composed with [`Robot::tool`].
 pub fn tip_frame(robot: &Robot, q: &[f64]) -> Transform {
-    link_frames(robot, q).last().copied().unwrap_or(Transform::IDENTITY).compose(&robot.tool)
+    tip_of(robot, &link_frames(robot, q))
+}
+
+/// The tip frame from the link frames: the last one composed with [`Robot::tool`].
+fn tip_of(robot: &Robot, frames: &[Transform]) -> Transform {
+    frames.last().copied().unwrap_or(Transform::IDENTITY).compose(&robot.tool)
 }
 
 /// The geometric Jacobian of the tip frame at `q`, in the base frame, one column per joint: `[v; ω]` of the tip
@@ -85,7 +91,7 @@ pub fn tip_frame(robot: &Robot, q: &[f64]) -> Transform {
 /// (the reference the generated `tip_jacobian` is checked and timed against).
 pub fn tip_jacobian(robot: &Robot, q: &[f64]) -> Vec<[f64; 6]> {
     let frames = link_frames(robot, q);
-    let tip = frames.last().copied().unwrap_or(Transform::IDENTITY).compose(&robot.tool).translation;
+    let tip = tip_of(robot, &frames).translation;
     (0..frames.len())
         .map(|i| {
             let parent = if i == 0 { Transform::IDENTITY } else { frames[i - 1] };
