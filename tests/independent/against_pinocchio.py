@@ -11,7 +11,8 @@ Two symdyn evaluations at each state:
 - `symdyn eval --json`, the numeric recursions: the inverse dynamics tau (against pin.rnea), the mass matrix H
   (pin.crba), the gravity torques D (pin.computeGeneralizedGravity) and C(q, qd) qd (pin.nonLinearEffects - D);
 - `symdyn eval --generated --json`, every generated function evaluated on its expression graph (the values of the
-  emitted Rust): inverse_dynamics, mass_matrix, gravity_torques and coriolis_matrix . qd as above; forward_dynamics
+  emitted Rust): inverse_dynamics, mass_matrix, gravity_torques and coriolis_matrix . qd as above, and the matrix
+  coriolis_matrix itself (pin.computeCoriolisMatrix: both are the Christoffel-consistent C); forward_dynamics
   (pin.aba at the same tau, the generated inverse dynamics at the state; scored in torque space, H (qdd - qdd_pin)
   relative to the largest entry of tau, since solving with H multiplies the models' differences by its condition
   number); tip_pose (data.oMf of the tip link frame,
@@ -146,7 +147,7 @@ def symmetric(upper):
 
 # The columns of the table: the numeric `symdyn eval`, then the generated functions.
 NUMERIC = ["tau", "H", "D", "Cqd"]
-GENERATED = ["tau", "H", "D", "Cqd", "FD", "pose", "J", "Jdqd", "dID", "dFD"]
+GENERATED = ["tau", "H", "D", "Cqd", "C", "FD", "pose", "J", "Jdqd", "dID", "dFD"]
 DERIVATIVES = {"dID", "dFD"}
 
 
@@ -166,6 +167,7 @@ def generated_errors(got, model, data, qp, vp, idx, base_frame, tip_frame):
         "H": relative(f["mass_matrix"], symmetric(pin.crba(model, data, qp))[ix]),
         "D": relative(f["gravity_torques"], g),
         "Cqd": relative(np.asarray(f["coriolis_matrix"]) @ qd, nle - g),
+        "C": relative(f["coriolis_matrix"], pin.computeCoriolisMatrix(model, data, qp, vp)[ix]),
     }
     # Solving with H multiplies the two models' differences by its condition number (a plain relative error of qdd
     # of 5e-8 at cond(H) = 3000 on the Kinova, where tau differs by 3e-12): what solves with H is scored in torque

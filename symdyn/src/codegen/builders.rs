@@ -769,31 +769,97 @@ pub fn project(g: &mut Graph, axis: &(V3, V3), f: &(V3, V3)) -> Id {
     g.add(a, b)
 }
 
-/// The Coriolis matrix `C(q, q̇)` column by column: column `j` is the Slotine–Li recursion with `q̇_r = e_j`, no
-/// acceleration and no gravity. Its link wrenches vanish above link `j`, so the backward recursion stops at `j`
-/// (rows `i ≥ j`), and the rows above take the accumulated wrench of link `j` against joint `i`'s transported axis.
+/// The Coriolis matrix `C(q, q̇)` column by column: column `j` is `C(q, q̇) e_j`, the Slotine–Li torque for the
+/// reference velocity `e_j`, no reference acceleration and no gravity ([`coriolis_column`]). The Christoffel symbols
+/// `c_ikl` of `C_ik(q, v) = Σ_l c_ikl v_l` are symmetric in `k, l`, so `C(q, v) w = C(q, w) v` (the recursion
+/// computes the Christoffel `C`, see [`link_wrenches`]), and the column is also `C(q, e_j) q̇`: the recursion with the
+/// velocity `e_j` and the reference velocity `q̇`, where every link's dense angular velocity is the reference one,
+/// shared by all columns. The rows above `j` come from the accumulated wrench of link `j`, either projected on the
+/// transported axes or carried on down the chain by the backward recursion. Each column is built the four ways and
+/// the one that adds the fewest operations to the columns before it, once factored, is kept: on the PUMA 560 the
+/// first three columns take the velocity `e_j`, the last four carry the wrench down (1309 operations, against 1367
+/// with `q̇_r = e_j` and projections throughout); on the Panda 2451 against 2577.
 pub fn coriolis_matrix(g: &mut Graph, motions: &[JointMotion], params: &LinkParameters, qd: &[Id]) -> Vec<Vec<Id>> {
     let n = motions.len();
     let axes = transported_axes(g, motions);
-    let zeros = vec![g.zero(); n];
+    let mut chosen: Vec<Id> = Vec::new();
     let mut c = vec![vec![g.zero(); n]; n];
     for j in 0..n {
-        let mut unit = zeros.clone();
-        unit[j] = g.one();
-        let wrenches = link_wrenches(g, motions, params, qd, &unit, &zeros, None);
-        let mut acc = wrenches[n - 1];
-        for k in (j..n).rev() {
-            if k + 1 < n {
-                let moved = motions[k + 1].force_forward(g, &acc);
-                acc = add_spatial(g, &wrenches[k], &moved);
+        let mut best: Option<(usize, Vec<Id>)> = None;
+        for (unit_velocity, carry) in [(false, false), (true, false), (false, true), (true, true)] {
+            let form = ColumnForm { unit_velocity, carry };
+            let column = coriolis_column(g, motions, params, &axes, qd, j, form);
+            let with: Vec<Id> = chosen.iter().chain(&column).copied().collect();
+            let factored = g.factor(&with);
+            let cost = g.count(&factored).total;
+            if best.as_ref().is_none_or(|(least, _)| cost < *least) {
+                best = Some((cost, column));
             }
-            c[k][j] = joint_component(motions[k].kind, &acc);
         }
-        for i in 0..j {
-            c[i][j] = project(g, &axes[i][j - i], &acc);
+        if let Some((_, column)) = best {
+            for (i, &x) in column.iter().enumerate() {
+                c[i][j] = x;
+            }
+            chosen.extend(column);
         }
     }
     c
+}
+
+/// How a column of the Coriolis matrix is built ([`coriolis_column`]).
+#[derive(Debug, Clone, Copy)]
+struct ColumnForm {
+    /// The recursion with the velocity `e_j` and the reference velocity `q̇` (else `q̇` and `e_j`).
+    unit_velocity: bool,
+    /// The rows above `j` by the backward recursion carried on to joint 0 (else by projections on the transported
+    /// axes).
+    carry: bool,
+}
+
+/// Column `j` of the Coriolis matrix, `C(q, q̇) e_j`: the Slotine–Li recursion with the reference velocity `e_j`
+/// and the velocity `qd`, or with the velocity `e_j` and the reference velocity `qd` (the same column, see
+/// [`coriolis_matrix`]); no reference acceleration, no gravity. Its link wrenches vanish above link `j`, so the
+/// backward recursion starts at the last link and gives the rows `i ≥ j`; the rows above take the accumulated wrench
+/// of link `j` against joint `i`'s transported axis (`axes`, [`transported_axes`]), or the backward recursion
+/// carried on with no further link wrenches.
+fn coriolis_column(
+    g: &mut Graph,
+    motions: &[JointMotion],
+    params: &LinkParameters,
+    axes: &[Vec<(V3, V3)>],
+    qd: &[Id],
+    j: usize,
+    form: ColumnForm,
+) -> Vec<Id> {
+    let n = motions.len();
+    let zeros = vec![g.zero(); n];
+    let mut unit = zeros.clone();
+    unit[j] = g.one();
+    let wrenches = if form.unit_velocity {
+        link_wrenches(g, motions, params, &unit, qd, &zeros, None)
+    } else {
+        link_wrenches(g, motions, params, qd, &unit, &zeros, None)
+    };
+    let mut column = zeros;
+    let mut acc = wrenches[n - 1];
+    for k in (j..n).rev() {
+        if k + 1 < n {
+            let moved = motions[k + 1].force_forward(g, &acc);
+            acc = add_spatial(g, &wrenches[k], &moved);
+        }
+        column[k] = joint_component(motions[k].kind, &acc);
+    }
+    if form.carry {
+        for i in (0..j).rev() {
+            acc = motions[i + 1].force_forward(g, &acc);
+            column[i] = joint_component(motions[i].kind, &acc);
+        }
+    } else {
+        for i in 0..j {
+            column[i] = project(g, &axes[i][j - i], &acc);
+        }
+    }
+    column
 }
 
 /// The total wrench (moment, force) at every joint frame: each link's wrench plus its child's carried into its

@@ -19,9 +19,9 @@
 //!
 //! # Operation counts, and where they can still fall
 //! PUMA 560 with 58 base parameters (drive terms included): inverse dynamics 531, mass matrix 331, gravity 78,
-//! Coriolis matrix 1367, base regressor 767, forward dynamics 1008 (`symdyn gen puma560 --stats`; a test holds
+//! Coriolis matrix 1309, base regressor 767, forward dynamics 1008 (`symdyn gen puma560 --stats`; a test holds
 //! them); kinematics: link poses 93, tip pose 89, tip Jacobian 92, `J̇ q̇` 215.
-//! The 7-DOF Panda: 657 / 454 / 105 / 2577 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
+//! The 7-DOF Panda: 657 / 454 / 105 / 2451 / 1334 / 1368. Against the published SymPyBotics counts for the PUMA
 //! (966 / 778 / 205 / 6453 / 1303) every function is below 0.6×. What brought them there: the products `ω_r,a ω_b`
 //! formed once per link and shared by `U = ω̇̂_r + ω̂ ω̂_r` (the next origin's acceleration `U p`, the
 //! first-moment force `U MS`) and by the Euler moment written out entry by entry; the linear reference velocity
@@ -31,12 +31,18 @@
 //! of the link before both (sine and cosine of the sum not counted); the halves of the Slotine–Li products
 //! `P_ab = ½ (U_ab + U_ba)` and `Φ = ½ (U_cb − U_bc)` left to the inertia parameter they multiply (halved once per
 //! call, not once per column and link); `U₂₂` of a link behind an axis-permuting joint taken from the previous
-//! link's diagonal (the rotation about `z` keeps the planar dot product `ω_r,x ω_x + ω_r,y ω_y`).
-//! Ideas not yet taken: the Coriolis matrix (2.6 inverse dynamics) still runs one reference recursion per column
-//! (its rows below the diagonal come free with the backward recursion, the rows above from the transported axes) —
+//! link's diagonal (the rotation about `z` keeps the planar dot product `ω_r,x ω_x + ω_r,y ω_y`); each column of the
+//! Coriolis matrix built the cheapest of four ways — `C(q, q̇) e_j` or, by the symmetry of the Christoffel
+//! symbols, `C(q, e_j) q̇` (the dense `ω` of every link then the reference velocity, shared by all columns), the
+//! rows above the diagonal projected on the transported axes or carried down by the backward recursion (1367 →
+//! 1309; Panda 2577 → 2451).
+//! Ideas not yet taken: the Coriolis matrix (2.5 inverse dynamics) still runs one reference recursion per column —
 //! a composite (CRBA-like) Christoffel recursion that shares the composite `B` across columns (Echeandia & Wensing
-//! 2021) would cut the per-(column, link) wrenches, and so would the bilinear part of each link's Slotine–Li
-//! wrench formed once per link as a matrix of `ω` applied to each column's `ω_r` (the transported axis); the
+//! 2021) would cut the per-(column, link) wrenches, but in link coordinates the 6 × 6 composites cost more than the
+//! 21 link visits they replace on a 6-joint arm; so does the bilinear part of each link's Slotine–Li wrench formed
+//! once per link as a 3 × 3 map of `ω` applied to each column's transported axis (about 45 operations per link
+//! against about 15 saved per dense (column, link) pair); `C` as half the derivative of `C(q, q̇) q̇` with respect to
+//! `q̇` takes 1420 in forward mode and 1717 in reverse mode (PUMA 560, against 1367 then); the
 //! inverse dynamics spends about 90 operations per middle link (rotations of `ω`, `ω̇`, `V̇`; `U`; the Euler
 //! moment; `MS × V̇`, `U MS`) and 20 per joint backward; what is left of `sin² + cos² = 1` (the differences of
 //! squares `P_xx − P_yy` of the second link, `cos 2q` times `q̇₁²`) would need the sines of multiple angles.
