@@ -20,7 +20,10 @@ use generated::{Puma560, Puma5603Dof};
 use symdyn_control::Strategy;
 use symdyn_model::RobotModel;
 use symdyn_sim::convergence::report::{JsonReport, multistep_table, payload_table, run_table};
-use symdyn_sim::convergence::{self, ConvergenceConfig, ConvergenceError, ConvergenceReport, MultistepReport, Payload};
+use symdyn_sim::convergence::{
+    self, ConvergenceConfig, ConvergenceError, ConvergenceReport, EncoderSensing, MultistepReport, NoiseLevel, Payload,
+    Sensing,
+};
 use symdyn_sim::{Drive, VelocityMeasurement};
 
 use crate::args::{RobotArgs, parse_list};
@@ -92,10 +95,43 @@ pub struct ConvergeArgs {
     /// load's parameters as `parameters`).
     #[arg(long)]
     pub json: bool,
-    /// The controller's velocity from the encoder: the difference of successive encoder positions through a
-    /// first-order low-pass at HZ (default: the exact velocity, as from an ideal tachometer).
+    /// What the controller measures. encoder (the default): the encoder count at each sampling instant and nothing
+    /// else — the controller estimates the velocity itself, causally for the law and with a zero-phase delayed fit
+    /// for the prediction error; ideal: the encoder positions and the exact velocity (an ideal tachometer).
+    #[arg(long, value_enum, default_value_t = SensingArg::Encoder)]
+    pub sensing: SensingArg,
+    /// With --sensing encoder: white Gaussian noise on the positions before the encoder rounds them, a standard
+    /// deviation in rad (m for a prismatic joint), or in each joint's encoder counts with the suffix `counts`
+    /// (`1count`, `0.5counts`).
+    #[arg(long, value_name = "RAD|Ncounts", value_parser = noise_level, allow_hyphen_values = true)]
+    pub position_noise: Option<NoiseLevel>,
+    /// With --sensing ideal: the controller's velocity from the difference of successive encoder positions through a
+    /// first-order low-pass at HZ instead of the exact velocity.
     #[arg(long, value_name = "HZ", value_parser = positive, allow_hyphen_values = true)]
     pub velocity_cutoff: Option<f64>,
+}
+
+/// The values of `--sensing`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SensingArg {
+    /// Positions and the exact velocity.
+    Ideal,
+    /// The encoder count alone.
+    Encoder,
+}
+
+/// A `--position-noise`: a non-negative number of rad (m), or of encoder counts with the suffix `count(s)`.
+fn noise_level(text: &str) -> Result<NoiseLevel, String> {
+    let t = text.trim();
+    let (number, counts) = match t.strip_suffix("counts").or_else(|| t.strip_suffix("count")) {
+        Some(n) => (n.trim(), true),
+        None => (t, false),
+    };
+    match number.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(if counts { NoiseLevel::Counts(v) } else { NoiseLevel::Absolute(v) }),
+        Ok(v) => Err(format!("must be a non-negative number, got {v}")),
+        Err(_) => Err(format!("`{text}` is neither a number of rad nor a number of counts (`1count`, `0.5counts`)")),
+    }
 }
 
 /// The long help of ROBOT: every robot with a compiled model, from the registry.
@@ -166,6 +202,8 @@ fn explain(e: ConvergenceError, run: Option<&str>) -> anyhow::Error {
             "scale" => Some("--scale"),
             "duration" => Some("--duration"),
             "velocity.cutoff" => Some("--velocity-cutoff"),
+            "sensing.position_noise" => Some("--position-noise"),
+            s if s.starts_with("sensing.") => Some(SENSING_OPTIONS),
             _ => None,
         },
         ConvergenceError::PeriodLongerThanRun { .. } | ConvergenceError::TooLarge(_) => Some("--ts and --duration"),
@@ -191,6 +229,7 @@ pub fn run(args: &ConvergeArgs, out: &mut impl Write) -> Result<()> {
             args.robot
         );
     }
+    check_sensing(args)?;
     let payload = args.payload.as_deref().map(|p| parse_payload(p, args.payload_inertia.as_deref())).transpose()?;
     let mut files = Outputs::new().output("--log", args.log.as_deref());
     if let Some(strategy) = &args.strategy {
@@ -268,6 +307,9 @@ struct Outcome {
     simulated_seconds: f64,
 }
 
+/// The sensing options' settings in the configuration's terms (for the errors of [`explain`]).
+const SENSING_OPTIONS: &str = "--sensing/--position-noise";
+
 /// The run, generic over the compiled model.
 struct Converge<'a> {
     args: &'a ConvergeArgs,
@@ -288,7 +330,7 @@ impl ModelVisitor for Converge<'_> {
             self.gear.as_slice().try_into().context("the description's joints and the model differ")?;
         let mut config = ConvergenceConfig::defaults(&model, self.ts, gear);
         config.scale = self.args.scale;
-        config.velocity = velocity_measurement(self.args, config.velocity);
+        measurement(self.args, &mut config);
         if let Some(duration) = self.args.duration {
             config.duration = duration;
         }
@@ -329,9 +371,38 @@ impl ModelVisitor for Converge<'_> {
     }
 }
 
-/// The velocity the controller sees: `--velocity-cutoff` chooses the filtered encoder difference, else `default`.
-fn velocity_measurement(args: &ConvergeArgs, default: VelocityMeasurement) -> VelocityMeasurement {
-    args.velocity_cutoff.map_or(default, |cutoff| VelocityMeasurement::FilteredDifference { cutoff })
+/// What the controller measures: `--sensing` (with `--position-noise`), and with ideal sensing `--velocity-cutoff`
+/// for the filtered encoder difference (the combinations are checked by [`check_sensing`]).
+fn measurement<const N: usize, const B: usize>(args: &ConvergeArgs, config: &mut ConvergenceConfig<N, B>) {
+    match args.sensing {
+        SensingArg::Ideal => {
+            config.sensing = Sensing::Ideal;
+            if let Some(cutoff) = args.velocity_cutoff {
+                config.velocity = VelocityMeasurement::FilteredDifference { cutoff };
+            }
+        }
+        SensingArg::Encoder => {
+            let mut e = EncoderSensing::for_period(config.sample_period);
+            if let Some(level) = args.position_noise {
+                e.position_noise = level;
+            }
+            config.sensing = Sensing::Encoder(e);
+        }
+    }
+}
+
+/// Refuses the sensing options that do not go together.
+fn check_sensing(args: &ConvergeArgs) -> Result<()> {
+    match args.sensing {
+        SensingArg::Ideal if args.position_noise.is_some() => {
+            bail!("--position-noise needs --sensing encoder (with ideal sensing the positions are the encoder's)")
+        }
+        SensingArg::Encoder if args.velocity_cutoff.is_some() => bail!(
+            "--velocity-cutoff filters the velocity sensor of --sensing ideal; with --sensing encoder (the default) \
+             the controller estimates the velocity itself: add --sensing ideal"
+        ),
+        _ => Ok(()),
+    }
 }
 
 /// `--multistep`: the two steps on the PUMA 560 (see [`ConvergeArgs::multistep`]).
@@ -342,8 +413,8 @@ fn multistep(args: &ConvergeArgs, ts: f64, gear: &[f64]) -> Result<Outcome> {
     for scale in [&mut arm.scale, &mut full.scale] {
         *scale = args.scale;
     }
-    arm.velocity = velocity_measurement(args, arm.velocity);
-    full.velocity = velocity_measurement(args, full.velocity);
+    measurement(args, &mut arm);
+    measurement(args, &mut full);
     if let Some(duration) = args.duration {
         (arm.duration, full.duration) = (duration, duration);
     }

@@ -29,8 +29,12 @@ fn documented_object(out: &Output, robot: &str, joints: usize, seconds: f64) -> 
     let object = value.as_object().expect("an object");
     let mut keys: Vec<&str> = object.keys().map(String::as_str).collect();
     keys.sort_unstable();
-    assert_eq!(keys, ["max_tracking_error", "parameters", "robot", "saturated_samples", "simulated_seconds"]);
+    assert_eq!(
+        keys,
+        ["max_tracking_error", "parameters", "robot", "saturated_samples", "sensing", "simulated_seconds"]
+    );
     assert_eq!(value["robot"], robot);
+    assert!(["ideal", "encoder"].contains(&value["sensing"].as_str().unwrap_or("")), "{value}");
     let parameters = value["parameters"].as_array().expect("parameters").clone();
     for p in &parameters {
         let mut keys: Vec<&str> = p.as_object().expect("row").keys().map(String::as_str).collect();
@@ -65,14 +69,44 @@ fn json_is_exactly_the_documented_object() {
 }
 
 #[test]
-fn the_velocity_can_come_from_the_encoder_and_that_changes_the_run() {
-    let exact = symdyn(&["converge", "scara", "--duration", "0.3", "--json"]);
-    let encoder = symdyn(&["converge", "scara", "--duration", "0.3", "--json", "--velocity-cutoff", "100"]);
-    let (exact, encoder) = (documented_object(&exact, "scara", 4, 0.3), documented_object(&encoder, "scara", 4, 0.3));
-    // The same run but for what the controller sees of the velocity: the estimates differ.
-    assert!(exact.iter().zip(&encoder).any(|(a, b)| a["estimated"] != b["estimated"]), "{exact:?}\n{encoder:?}");
-    let usage = symdyn(&["converge", "scara", "--velocity-cutoff", "0"]);
-    assert_eq!(usage.status.code(), Some(2), "a usage error: {}", stderr(&usage));
+fn what_the_controller_senses_is_a_choice_and_it_changes_the_run() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["converge", "scara", "--duration", "0.3", "--json"];
+        args.extend_from_slice(extra);
+        let out = symdyn(&args);
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+        (documented_object(&out, "scara", 4, 0.3), json["sensing"].as_str().unwrap_or("").to_string())
+    };
+    let (default, default_sensing) = run(&[]);
+    let (encoder, encoder_sensing) = run(&["--sensing", "encoder"]);
+    let (ideal, ideal_sensing) = run(&["--sensing", "ideal"]);
+    let (filtered, filtered_sensing) = run(&["--sensing", "ideal", "--velocity-cutoff", "100"]);
+    let (noisy, noisy_sensing) = run(&["--position-noise", "1count"]);
+    assert_eq!(
+        [&default_sensing, &encoder_sensing, &ideal_sensing, &filtered_sensing, &noisy_sensing],
+        ["encoder", "encoder", "ideal", "ideal", "encoder"]
+    );
+    // Encoder sensing is the default; each other choice changes what the controller sees, so the estimates.
+    assert_eq!(default, encoder);
+    for (name, other) in [("ideal", &ideal), ("filtered", &filtered), ("noisy", &noisy)] {
+        assert!(encoder.iter().zip(other).any(|(a, b)| a["estimated"] != b["estimated"]), "{name}: {other:?}");
+    }
+    assert!(ideal.iter().zip(&filtered).any(|(a, b)| a["estimated"] != b["estimated"]));
+    // Options that do not go together, and values that are none, are refused naming the option.
+    for (args, option, code) in [
+        (&["--sensing", "ideal", "--position-noise", "1count"][..], "--position-noise", 1),
+        (&["--velocity-cutoff", "100"][..], "--velocity-cutoff", 1),
+        (&["--velocity-cutoff", "0"][..], "--velocity-cutoff", 2),
+        (&["--position-noise", "-1"][..], "--position-noise", 2),
+        (&["--position-noise", "2 bits"][..], "--position-noise", 2),
+        (&["--sensing", "tachometer"][..], "--sensing", 2),
+    ] {
+        let mut all = vec!["converge", "scara", "--duration", "0.3"];
+        all.extend_from_slice(args);
+        let out = symdyn(&all);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains(option), "{args:?}: {}", stderr(&out));
+    }
 }
 
 #[test]

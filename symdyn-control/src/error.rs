@@ -65,6 +65,22 @@ pub enum ControlError {
         /// What the value must be.
         requirement: &'static str,
     },
+    /// A setting of the encoder velocity estimation is out of range.
+    #[error("encoder estimation setting {setting} is {value}; it must be {requirement}")]
+    BadEstimationSetting {
+        /// The setting's name.
+        setting: &'static str,
+        /// The offending value.
+        value: usize,
+        /// What the value must be.
+        requirement: &'static str,
+    },
+    /// The sampling period given to an estimator is not positive and finite.
+    #[error("the sampling period is {value} s; it must be positive and finite")]
+    BadSamplePeriod {
+        /// The offending value.
+        value: f64,
+    },
     /// The hold lead is not a fraction of the sampling period in `[0, 1]`.
     #[error("the hold lead is {value}; it must be a fraction of the sampling period in [0, 1]")]
     BadHoldLead {

@@ -13,6 +13,7 @@
 //!   (groups, phase masks, freezing, resuming, gain changes) read from TOML or derived from the parameter graph
 //!   ([`strategy::influences_from_model`], [`Strategy::default_for`]); beyond the paper, composite adaptation with a
 //!   gradient or a least-squares gain ([`slotine_li::composite`]), a hold lead and Coulomb smoothing;
+//! - [`estimation`]: velocity from encoder positions, causal for a law and zero-phase delayed for identification;
 //! - [`ComputedTorque`] with fixed estimates, [`PdGravity`], and the decentralized [`Pid`] (PIDF).
 //!
 //! ```
@@ -38,6 +39,7 @@
 
 pub mod computed_torque;
 pub mod error;
+pub mod estimation;
 pub mod gains;
 pub mod motion;
 pub mod pd_gravity;

@@ -26,6 +26,18 @@
 //! starts after [`CompositeAdaptation::start_after`] and is masked by the strategy like the tracking term. It is a
 //! discrete-time feature: [`SlotineLi::continuous_time`] gives the paper's law only.
 //!
+//! # Encoder only (beyond the paper)
+//!
+//! A real drive gives the encoder count at each sampling instant and nothing else. With
+//! [`SlotineLi::with_encoder_estimation`] the controller ignores the measurement's velocity and estimates it from
+//! the positions ([`crate::estimation`]) in two ways, one for each use: the law (torque, tracking update, hold
+//! lead) runs on a causal estimate at the instant; the composite prediction forms its rows `h` samples in the
+//! past from a centred, zero-phase fit, with the torque that was held then (the controller keeps its last `h + 1`
+//! outputs). At the first instant, with one position, the velocity is taken to be the reference's: the loop
+//! starts on its reference. Filter lag in a velocity used by the prediction would read as inertia — a velocity late by `δ` makes
+//! `H q̇` look like `H (q̇ − δ q̈)`, an error proportional to the acceleration — while a delay of the whole
+//! prediction, rows and torque alike, changes nothing but when the estimates learn.
+//!
 //! # Hold lead (beyond the paper)
 //!
 //! The torque computed at `t_k` is held until `t_{k+1}`: on average it acts half a period late, and the loop
@@ -59,9 +71,10 @@ pub use composite::{CompositeAdaptation, CompositeGain, LeastSquaresGain};
 pub use crate::gains::SlotineLiGains;
 
 use crate::error::{ControlError, check_estimates, check_joint_gains};
+use crate::estimation::{EncoderEstimation, EncoderEstimator};
 use crate::strategy::{PhaseMask, Strategy, StrategyState};
 use crate::{Controller, Measurement, Phase, Reference, RobotModel};
-use composite::CompositeState;
+use composite::{CompositeState, PredictionSample};
 
 /// The state of the controller that evolves in time: the integral of the tracking error and the estimates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,6 +114,12 @@ pub struct SlotineLi<M: RobotModel<N, B>, const N: usize, const B: usize> {
     /// Per joint, the index of its Coulomb parameter `FCj` whose `sign(q̇_r)` the law smooths, and the velocity.
     coulomb: [Option<usize>; N],
     coulomb_velocity: f64,
+    /// With encoder-only sensing, the controller's own velocity estimates (see the module docs, "Encoder only").
+    encoder: Option<Box<EncoderEstimator<N>>>,
+    /// The last torques output, newest first: as many as the prediction's delay needs (one without a delay).
+    outputs: std::collections::VecDeque<[f64; N]>,
+    /// How many outputs `outputs` keeps.
+    output_depth: usize,
 }
 
 /// Bounds that keep the physically non-negative base parameters non-negative: masses (`M…`, `MR…` followed by a
@@ -191,6 +210,9 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
             lead: 0.0,
             coulomb: [None; N],
             coulomb_velocity: 0.0,
+            encoder: None,
+            outputs: std::collections::VecDeque::with_capacity(1),
+            output_depth: 1,
         })
     }
 
@@ -268,6 +290,27 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         self.coulomb = std::array::from_fn(|j| names.iter().position(|n| *n == format!("FC{}", j + 1)));
         self.coulomb_velocity = velocity;
         Ok(self)
+    }
+
+    /// Estimates the velocity from the measured positions alone, ignoring the measurement's velocity (see the module
+    /// docs, "Encoder only"): the law and the tracking update use the causal estimate, the composite prediction the
+    /// delayed zero-phase estimate with the torque held at that time. `sample_period` is the period the controller
+    /// will be stepped at.
+    pub fn with_encoder_estimation(
+        mut self,
+        settings: EncoderEstimation,
+        sample_period: f64,
+    ) -> Result<Self, ControlError> {
+        let estimator = EncoderEstimator::new(settings, sample_period)?;
+        self.output_depth = settings.smoothing_half_width + 1;
+        self.outputs = std::collections::VecDeque::with_capacity(self.output_depth);
+        self.encoder = Some(Box::new(estimator));
+        Ok(self)
+    }
+
+    /// The encoder estimator's settings, `None` when the controller uses the measured velocity.
+    pub fn encoder_estimation(&self) -> Option<&EncoderEstimation> {
+        self.encoder.as_ref().map(|e| e.settings())
     }
 
     /// The model.
@@ -472,6 +515,25 @@ fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Res
 impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for SlotineLi<M, N, B> {
     fn step(&mut self, t: f64, dt: f64, measured: &Measurement<N>, reference: &Reference<N>) -> [f64; N] {
         self.advance_strategy(t);
+        // With encoder-only sensing: the causal estimate for the law, the delayed one for the prediction.
+        let (estimated, sample);
+        let measured = match self.encoder.as_deref_mut() {
+            Some(e) => {
+                e.push(measured.q);
+                // Before a second position there is no velocity to estimate: the controller starts on its
+                // reference, as the loop is started.
+                estimated = Measurement { q: measured.q, qd: e.velocity().unwrap_or(reference.qd) };
+                sample = e.delayed().and_then(|d| {
+                    self.outputs.get(d.delay).map(|held| PredictionSample { q: d.q, qd: d.qd, held: *held })
+                });
+                &estimated
+            }
+            None => {
+                let held = self.outputs.front().copied().unwrap_or([0.0; N]);
+                sample = Some(PredictionSample { q: measured.q, qd: measured.qd, held });
+                measured
+            }
+        };
         let (ahead, reference_ahead);
         let (law_measured, law_reference) = if self.lead > 0.0 && dt > 0.0 && dt.is_finite() {
             (ahead, reference_ahead) = extrapolate(measured, reference, self.lead * dt);
@@ -503,9 +565,15 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for Slot
                         }
                     }
                 }
-                Some(c) => {
-                    c.update(&self.model, &self.gains, dt, measured, &mut self.state.estimates, &gradient, &active)
-                }
+                Some(c) => c.update(
+                    &self.model,
+                    &self.gains,
+                    dt,
+                    sample.as_ref(),
+                    &mut self.state.estimates,
+                    &gradient,
+                    &active,
+                ),
             }
             if self.bounded {
                 for i in 0..B {
@@ -516,9 +584,10 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for Slot
                 self.state.integral[j] += dt * signals.e[j];
             }
         }
-        if let Some(c) = self.composite.as_mut() {
-            c.last_tau = tau;
+        if self.outputs.len() == self.output_depth {
+            self.outputs.pop_back();
         }
+        self.outputs.push_front(tau);
         tau
     }
 

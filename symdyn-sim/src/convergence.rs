@@ -37,7 +37,9 @@
 //!    torque that 5× estimates ask for (and the D/A range 1.25 × more); with 5× estimates the drives are sized for
 //!    7.5 × the true peak torques. Their PI current loops get back-emf feed-forward (see below).
 //! 3. **Plant**: [`Simulation`] with the true base parameters — drives, current loops, 12-bit D/A converters,
-//!    4096-count encoders, smoothed Coulomb friction — kept apart from the controller's estimates.
+//!    4096-count encoders, smoothed Coulomb friction — kept apart from the controller's estimates. What the
+//!    controller measures is [`ConvergenceConfig::sensing`]: by default the encoder count alone (see "Sensing"
+//!    below).
 //! 4. **Controller**: [`SlotineLi`] with initial estimates `scale` × the true ones, the strategy (given, or the
 //!    default from the parameter graph, [`Strategy::default_for`]), and the options below.
 //! 5. **Report**: the paper's table (real, estimated, `100·real/estimated`), the judged errors, the largest
@@ -107,6 +109,34 @@
 //!
 //! [`ConvergenceConfig::paper_law`] switches the beyond-the-paper items off, for comparisons.
 //!
+//! # Sensing
+//!
+//! A real drive gives the encoder count at each sampling instant and the commanded current, nothing else.
+//! [`Sensing::Encoder`] (the default) gives the controller exactly that (the counts of `q + n` with optional white
+//! position noise `n`, [`EncoderSensing::position_noise`]) and the controller estimates the velocity itself
+//! ([`SlotineLi::with_encoder_estimation`], [`symdyn_control::estimation`]): the law on a causal straight-line fit
+//! of the last 3 ms of positions, the composite prediction on a centred cubic fit over ±30 ms, formed 30 ms in the
+//! past with the torque held then. [`Sensing::Ideal`] adds the exact velocity (an ideal tachometer), or with
+//! [`ConvergenceConfig::velocity`] a filtered difference of the counts. Measured (worst judged error, 60 s, 5×
+//! estimates, no saturated sample unless said):
+//!
+//! | sensing | SCARA (5 ms) | PUMA 3-DOF (1 ms) |
+//! |---|---|---|
+//! | ideal tachometer | 1.76 % (MXR2) | 0.75 % |
+//! | ideal, velocity = encoder difference through a 100 Hz low-pass (the law and the prediction) | 11.0 % (IA2) | 36.6 % (XYR2) |
+//! | encoder only (the default) | 0.58 % (IA3) | 0.70 % (MXR3) |
+//! | encoder only, white position noise of one count | 0.90 % (MXR2) | 0.92 % (XYR2) |
+//! | encoder only, three counts of noise | 3.08 % (ZZR2) | 6.70 % (XZR3), 10 saturated samples |
+//!
+//! Why the split works: a velocity estimate late by `δ` makes the prediction's `H q̇` look like `H (q̇ − δ q̈)`, an
+//! error proportional to the acceleration that the least-squares fit takes for inertia (the filtered difference's
+//! 1.6 ms at 100 Hz costs the PUMA's XYR2 37 %); the centred fit has no lag, and delaying the rows and the torque
+//! alike only delays the learning. The law needs its velocity now, so it keeps a causal estimate, and the
+//! prediction term, which carries the estimates (weight `κ` = 10⁴), never sees that estimate's lag. The windows
+//! trade noise against the loop's own motion: ±100 ms at 5 ms smooths the SCARA's tracking-error dynamics, which the
+//! torque keeps, and its estimates diverge; a 5 ms causal line at 1 ms adds a sample of lag and costs the PUMA
+//! 2.7 %.
+//!
 //! # The judged error
 //!
 //! The paper's accuracy `100·real/estimated` says nothing where the true value is 0 (SCARA's MX4, MY4) and
@@ -132,6 +162,7 @@ pub mod report;
 pub use multistep::{LockMap, MultistepReport, run_multistep};
 pub use payload::{LoadRow, Payload, PayloadReport, run_payload};
 
+use symdyn_control::estimation::EncoderEstimation;
 use symdyn_control::motion::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
 use symdyn_control::strategy::influences_from_model;
 use symdyn_control::{
@@ -142,9 +173,61 @@ use symdyn_control::{
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
 use crate::simulation::{
-    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, RunBudget, RunSize, RunTooLarge, SimError, Simulation,
-    VelocityMeasurement,
+    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, PositionNoise, RunBudget, RunSize, RunTooLarge, SimError,
+    Simulation, VelocityMeasurement,
 };
+
+/// What the controller measures.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sensing {
+    /// The encoder positions and the velocity of [`ConvergenceConfig::velocity`] (exact unless set otherwise: an
+    /// ideal tachometer).
+    Ideal,
+    /// The encoder count at each sampling instant and nothing else: the controller estimates the velocity itself
+    /// ([`SlotineLi::with_encoder_estimation`]), optionally with noise on the positions.
+    Encoder(EncoderSensing),
+}
+
+impl Sensing {
+    /// The name printed in reports: `ideal` or `encoder`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Sensing::Ideal => "ideal",
+            Sensing::Encoder(_) => "encoder",
+        }
+    }
+}
+
+/// The settings of [`Sensing::Encoder`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EncoderSensing {
+    /// The controller's estimators.
+    pub estimation: EncoderEstimation,
+    /// White Gaussian noise on the positions before the encoder rounds them.
+    pub position_noise: NoiseLevel,
+    /// Seed of the noise.
+    pub noise_seed: u64,
+}
+
+impl EncoderSensing {
+    /// No noise, the estimators' defaults for the period ([`EncoderEstimation::for_period`]).
+    pub fn for_period(sample_period: f64) -> EncoderSensing {
+        EncoderSensing {
+            estimation: EncoderEstimation::for_period(sample_period),
+            position_noise: NoiseLevel::Absolute(0.0),
+            noise_seed: 1,
+        }
+    }
+}
+
+/// A noise's standard deviation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NoiseLevel {
+    /// The same for every joint (rad or m).
+    Absolute(f64),
+    /// This many encoder counts of each joint (`2π/(counts · |gear|)` each; none for an exact sensor).
+    Counts(f64),
+}
 
 /// Which reference motion the test runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -213,7 +296,9 @@ pub struct ConvergenceConfig<const N: usize, const B: usize> {
     pub back_emf_feedforward: bool,
     /// Drive the joints with the commanded torques directly (no motors, converters or encoders) instead.
     pub ideal_actuators: bool,
-    /// How the controller's velocity is measured.
+    /// What the controller measures: the positions and a velocity sensor, or the encoder count alone.
+    pub sensing: Sensing,
+    /// With [`Sensing::Ideal`], how the controller's velocity is measured.
     pub velocity: VelocityMeasurement,
     /// The plant's true base parameters; `None`: the model's nominal ones.
     pub true_parameters: Option<[f64; B]>,
@@ -356,6 +441,8 @@ pub struct ConvergenceReport<const N: usize> {
     pub saturated_samples: usize,
     /// Simulated time (s).
     pub simulated_seconds: f64,
+    /// What the controller measured ([`Sensing::name`]).
+    pub sensing: &'static str,
     /// The drives' peak torques (N m or N).
     pub drive_peak_torque: [f64; N],
     /// The largest commanded `|τ_j|` over the run relative to the drive's peak torque.
@@ -410,6 +497,7 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             drive_margin: 1.0,
             back_emf_feedforward: true,
             ideal_actuators: false,
+            sensing: Sensing::Encoder(EncoderSensing::for_period(sample_period)),
             velocity: VelocityMeasurement::Exact,
             true_parameters: None,
             initial_estimates: None,
@@ -418,13 +506,15 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
         }
     }
 
-    /// The paper's controller on the same plant and motion: no composite term, no hold lead, `sign(q̇_r)`, and the
-    /// drives' plain PI current loops (for comparisons).
+    /// The paper's controller on the same plant and motion: no composite term, no hold lead, `sign(q̇_r)`, the
+    /// drives' plain PI current loops, and the measured velocity instead of the controller's own estimates (for
+    /// comparisons).
     pub fn paper_law(mut self) -> Self {
         self.composite = None;
         self.hold_lead = 0.0;
         self.coulomb_smoothing = None;
         self.back_emf_feedforward = false;
+        self.sensing = Sensing::Ideal;
         self
     }
 
@@ -534,6 +624,22 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
                         "at least the reference motion's fastest harmonic (below it the filter removes the motion)",
                     );
                 }
+            }
+        }
+        if let Sensing::Encoder(e) = &self.sensing {
+            let (NoiseLevel::Absolute(level) | NoiseLevel::Counts(level)) = e.position_noise;
+            if !(level.is_finite() && level >= 0.0) {
+                return bad("sensing.position_noise", level, "non-negative and finite");
+            }
+            // The estimator checks its own settings; here, that its window fits the reference motion: the centred
+            // fit spans 2h + 1 samples, short against the fastest harmonic's period.
+            let span = (2 * e.estimation.smoothing_half_width) as f64 * self.sample_period;
+            if self.motion.kind == MotionKind::Fourier && span * highest > 0.25 {
+                return bad(
+                    "sensing.estimation.smoothing_half_width",
+                    e.estimation.smoothing_half_width as f64,
+                    "short against the reference motion: 2h·T_s at most a quarter of its fastest harmonic's period",
+                );
             }
         }
         if !(self.hold_lead.is_finite() && (0.0..=1.0).contains(&self.hold_lead)) {
@@ -877,9 +983,29 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     if let Some(c) = config.composite {
         controller = controller.with_composite(c)?;
     }
+    let (velocity, noise) = match config.sensing {
+        Sensing::Ideal => (config.velocity, None),
+        Sensing::Encoder(e) => {
+            controller = controller.with_encoder_estimation(e.estimation, config.sample_period)?;
+            // The measurement's velocity is the plain difference of the counts, which the controller ignores.
+            let deviation = match e.position_noise {
+                NoiseLevel::Absolute(level) => [level; N],
+                NoiseLevel::Counts(counts) => std::array::from_fn(|j| {
+                    if config.ideal_actuators {
+                        0.0
+                    } else {
+                        counts * drives.joints[j].position_resolution().unwrap_or(0.0)
+                    }
+                }),
+            };
+            let noise = deviation.iter().any(|d| *d > 0.0).then_some(PositionNoise { deviation, seed: e.noise_seed });
+            (VelocityMeasurement::FilteredDifference { cutoff: f64::INFINITY }, noise)
+        }
+    };
     let actuation = if config.ideal_actuators { Actuation::Ideal } else { Actuation::Drives(drives) };
     let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?
-        .with_velocity_measurement(config.velocity)
+        .with_velocity_measurement(velocity)
+        .with_position_noise(noise)
         .with_budget(config.budget);
     let log = sim.run_with_progress(&mut controller, &trajectory, config.duration, progress)?;
     let estimated = log.final_estimates().map(<[f64]>::to_vec).unwrap_or_default();
@@ -903,6 +1029,7 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
         final_tracking_error,
         saturated_samples: log.saturated_samples(),
         simulated_seconds: log.simulated_seconds(),
+        sensing: config.sensing.name(),
         drive_peak_torque,
         peak_torque_use,
         log,

@@ -29,6 +29,8 @@
 //! With ideal actuators only `q`, `q̇` move (the other rows stay zero) and the joint torque is the held command. `F_C` is the Coulomb friction
 //! as set by [`CoulombFriction`].
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use symdyn_control::{Controller, Measurement, Reference, Trajectory};
 use symdyn_model::RobotModel;
 
@@ -407,6 +409,7 @@ pub struct Simulation<M, const N: usize, const B: usize> {
     sample_period: f64,
     integrator: Option<Integrator>,
     velocity: VelocityMeasurement,
+    position_noise: Option<PositionNoise<N>>,
     coulomb: CoulombFriction,
     divergence: DivergenceLimits,
     initial: Option<([f64; N], [f64; N])>,
@@ -501,6 +504,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             sample_period,
             integrator: None,
             velocity: VelocityMeasurement::default(),
+            position_noise: None,
             coulomb: CoulombFriction::default(),
             divergence: DivergenceLimits::default(),
             initial: None,
@@ -517,6 +521,12 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
     /// Sets the velocity measurement.
     pub fn with_velocity_measurement(mut self, velocity: VelocityMeasurement) -> Self {
         self.velocity = velocity;
+        self
+    }
+
+    /// Adds white Gaussian noise to each measured position before the encoder rounds it (`None`: none).
+    pub fn with_position_noise(mut self, noise: Option<PositionNoise<N>>) -> Self {
+        self.position_noise = noise;
         self
     }
 
@@ -616,6 +626,12 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 if cutoff.is_nan() || cutoff <= 0.0 {
                     return Err(SimError::BadSetting { setting: "velocity filter cut-off", value: cutoff });
                 }
+            }
+        }
+        if let Some(noise) = self.position_noise {
+            // Zero is allowed: no noise.
+            if let Some(d) = noise.deviation.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
+                return Err(SimError::BadSetting { setting: "position noise", value: *d });
             }
         }
         if let CoulombFriction::Smooth { velocity } = self.coulomb {
@@ -781,7 +797,11 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
         let mut log = Log::new(ts, intervals + 1, internal_step);
         let mut stats = IntegrationStats::default();
         let mut control = StepControl::default();
-        let mut filter = VelocityFilter { previous: [0.0; N], velocity: [0.0; N] };
+        let mut filter = VelocityFilter {
+            previous: [0.0; N],
+            velocity: [0.0; N],
+            noise: self.position_noise.map(|n| (n, ChaCha8Rng::seed_from_u64(n.seed))),
+        };
         let report_every = (intervals / 200).max(1);
         progress(0.0);
 
@@ -897,6 +917,10 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 Some(inv) => (y[4][j], (y[0][j] - y[4][j]) * inv),
                 None => (y[0][j], y[1][j]),
             };
+            let s = match filter.noise.as_mut() {
+                Some((noise, rng)) if noise.deviation[j] > 0.0 => s + noise.deviation[j] * standard_normal(rng),
+                _ => s,
+            };
             q[j] = drives.map_or(s, |d| d[j].quantize_position(s));
             rate[j] = sd;
         }
@@ -921,9 +945,29 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
     }
 }
 
+/// The measurement's state along a run: the velocity filter and the position noise's generator.
 struct VelocityFilter<const N: usize> {
     previous: [f64; N],
     velocity: [f64; N],
+    noise: Option<(PositionNoise<N>, ChaCha8Rng)>,
+}
+
+/// White Gaussian noise on the measured positions, added before the encoder rounds them: what the controller of
+/// [`Simulation::with_position_noise`] reads is the count of `q + n`, `n ~ N(0, deviation²)` independent per joint
+/// and sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PositionNoise<const N: usize> {
+    /// Standard deviation per joint (rad or m), non-negative.
+    pub deviation: [f64; N],
+    /// Seed of the noise sequence.
+    pub seed: u64,
+}
+
+/// A standard normal draw (Box–Muller on two uniform draws in (0, 1]).
+fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
 const SIGNALS: [&str; ROWS] = ["position", "velocity", "current", "current-loop integrator", "sensor output"];

@@ -1,7 +1,8 @@
 //! The paper's convergence tests and better (release only; `cargo test --release -p symdyn-sim --test
 //! release_convergence`): the SCARA at 5 ms (Table 1) and the 3-DOF PUMA 560 at 1 ms (Table 2) from 5× initial
-//! estimates with drives, every base parameter within 5 % (judged by torque where it is 0 or tiny, see
-//! `symdyn_sim::convergence`), no saturation, millimetre tracking; the paper's own law on the paper's kind of
+//! estimates with drives and the encoder count as the only measurement (the default sensing), every base parameter
+//! within 5 % (judged by torque where it is 0 or tiny, see `symdyn_sim::convergence`), no saturation, millimetre
+//! tracking; within 10 % with a count of position noise; the same with an ideal tachometer; the paper's own law on the paper's kind of
 //! motion ending far off, as in its tables; the 6-DOF PUMA by the multistep procedure; and a payload recovered with
 //! the robot frozen.
 
@@ -11,7 +12,7 @@ mod release {
     use symdyn_control::RobotModel;
     use symdyn_sim::Drive;
     use symdyn_sim::convergence::{
-        self, ConvergenceConfig, ConvergenceReport, MotionKind, Payload, SIGNIFICANT_TORQUE_SHARE,
+        self, ConvergenceConfig, ConvergenceReport, MotionKind, NoiseLevel, Payload, SIGNIFICANT_TORQUE_SHARE, Sensing,
     };
 
     const PUMA_GEAR: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
@@ -93,6 +94,40 @@ mod release {
     fn puma_3dof_table_2_within_five_percent() {
         let r = convergence::run(Puma5603Dof, &puma3(), &mut |_| {}).expect("runs");
         assert_converged("PUMA 3-DOF", &r, 0.05, &[0.005, 0.005, 0.005], 1e-4);
+    }
+
+    /// The same runs with an ideal tachometer (exact velocity) instead of the encoder alone.
+    #[test]
+    fn with_ideal_sensing_within_five_percent() {
+        let mut c = scara();
+        c.sensing = Sensing::Ideal;
+        let r = convergence::run(Scara, &c, &mut |_| {}).expect("runs");
+        assert_converged("SCARA, ideal sensing", &r, 0.05, &[0.01, 0.005, 0.002, 0.01], 2e-4);
+        let mut c = puma3();
+        c.sensing = Sensing::Ideal;
+        let r = convergence::run(Puma5603Dof, &c, &mut |_| {}).expect("runs");
+        assert_converged("PUMA 3-DOF, ideal sensing", &r, 0.05, &[0.005, 0.005, 0.005], 1e-4);
+    }
+
+    /// White Gaussian noise of one encoder count (each joint's) on the positions before the encoder rounds them,
+    /// three noise sequences: every base parameter within 10 % judged, no saturated sample.
+    #[test]
+    fn with_a_count_of_position_noise_within_ten_percent() {
+        for seed in 1..=3 {
+            let noisy = |sensing: &mut Sensing| {
+                let Sensing::Encoder(e) = sensing else { panic!("the default sensing is the encoder") };
+                e.position_noise = NoiseLevel::Counts(1.0);
+                e.noise_seed = seed;
+            };
+            let mut c = scara();
+            noisy(&mut c.sensing);
+            let r = convergence::run(Scara, &c, &mut |_| {}).expect("runs");
+            assert_converged(&format!("SCARA, noise seed {seed}"), &r, 0.10, &[0.01, 0.005, 0.002, 0.01], 1e-3);
+            let mut c = puma3();
+            noisy(&mut c.sensing);
+            let r = convergence::run(Puma5603Dof, &c, &mut |_| {}).expect("runs");
+            assert_converged(&format!("PUMA 3-DOF, noise seed {seed}"), &r, 0.10, &[0.005, 0.005, 0.005], 1e-3);
+        }
     }
 
     /// The reproduction: the paper's law (fixed `Γ`, plain PI current loops) on a paper-like cycle of single-joint

@@ -63,8 +63,8 @@
 //!   cleared (the block structure keeps `P` positive definite). A strategy change of `γ⁻¹_i` by a factor `f_i`
 //!   scales `P` as `P_ik · √(f_i f_k)`, so "lowering the rate" of a group lowers its gain.
 
+use crate::RobotModel;
 use crate::slotine_li::SlotineLiGains;
-use crate::{Measurement, RobotModel};
 
 /// The central-difference step `ε` (s) of `Ḣ q̇` along the measured velocity: a displacement of `ε |q̇|`, 3·10⁻⁴
 /// rad at 3 rad/s; the truncation error is of order `ε² |q̇|³` relative, the rounding error `10⁻¹⁶/ε`.
@@ -174,8 +174,6 @@ pub(crate) struct CompositeState<const N: usize, const B: usize> {
     w1_f: [[f64; B]; N],
     w2_f: [[f64; B]; N],
     tau_f: [f64; N],
-    /// The torque held since the previous instant (the controller's previous output).
-    pub(crate) last_tau: [f64; N],
     /// Per joint: whether it has a Coulomb parameter, and the time since its velocity was last in the deadband.
     coulomb: [bool; N],
     moving_for: [f64; N],
@@ -204,7 +202,6 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             w1_f: [[0.0; B]; N],
             w2_f: [[0.0; B]; N],
             tau_f: [0.0; N],
-            last_tau: [0.0; N],
             coulomb: std::array::from_fn(|j| names.iter().any(|n| *n == format!("FC{}", j + 1))),
             moving_for: [0.0; N],
             least_squares,
@@ -216,20 +213,25 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
         self.least_squares.as_ref().map(|ls| &ls.p)
     }
 
-    /// One sampling instant: filters the regressor, then updates `estimates` of the `active` parameters by the
-    /// tracking term `tracking = Yᵀ s` and the prediction term.
+    /// One sampling instant: filters the regressor at `sample`, then updates `estimates` of the `active` parameters
+    /// by the tracking term `tracking = Yᵀ s` and the prediction term; without a sample (a delayed estimate not yet
+    /// available) by the tracking term only.
     #[allow(clippy::too_many_arguments)] // the controller's pieces, passed apart to keep borrows simple
     pub(crate) fn update<M: RobotModel<N, B>>(
         &mut self,
         model: &M,
         gains: &SlotineLiGains<N, B>,
         dt: f64,
-        measured: &Measurement<N>,
+        sample: Option<&PredictionSample<N>>,
         estimates: &mut [f64; B],
         tracking: &[f64; B],
         active: &[bool; B],
     ) {
-        let (w1, w2) = regressor_parts(model, &measured.q, &measured.qd);
+        let Some(sample) = sample else {
+            self.tracking_only(gains, dt, estimates, tracking, active);
+            return;
+        };
+        let (w1, w2) = regressor_parts(model, &sample.q, &sample.qd);
         let t_f = self.settings.filter_time_constant;
         let predicting = if !self.started {
             self.started = true;
@@ -249,7 +251,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                     self.w1_f[j][i] = a * self.w1_f[j][i] + (1.0 - a) * p1 + ramp * (w1[j][i] - p1);
                     self.w2_f[j][i] = a * self.w2_f[j][i] + (1.0 - a) * p2 + ramp * (w2[j][i] - p2);
                 }
-                self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * self.last_tau[j];
+                self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * sample.held[j];
             }
             self.elapsed += dt;
             self.elapsed >= self.settings.start_after && self.settings.weight > 0.0
@@ -261,7 +263,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
         if self.settings.coulomb_deadband > 0.0 {
             for j in 0..N {
                 if self.coulomb[j] {
-                    if measured.qd[j].abs() < self.settings.coulomb_deadband {
+                    if sample.qd[j].abs() < self.settings.coulomb_deadband {
                         self.moving_for[j] = 0.0;
                     } else {
                         self.moving_for[j] += dt;
@@ -307,6 +309,48 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                 };
                 let rows = Rows { w: &w, tau_f: &self.tau_f, used: &use_row };
                 ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
+            }
+        }
+    }
+}
+
+/// The instant at which the prediction rows are formed: the measured state now, or a delayed zero-phase estimate
+/// of it ([`crate::estimation`]), and the torque held over the sampling interval that ended then.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PredictionSample<const N: usize> {
+    /// Positions.
+    pub(crate) q: [f64; N],
+    /// Velocities.
+    pub(crate) qd: [f64; N],
+    /// The torque held over the interval before the instant.
+    pub(crate) held: [f64; N],
+}
+
+impl<const N: usize, const B: usize> CompositeState<N, B> {
+    /// The tracking term alone, through the gain in force.
+    fn tracking_only(
+        &mut self,
+        gains: &SlotineLiGains<N, B>,
+        dt: f64,
+        estimates: &mut [f64; B],
+        tracking: &[f64; B],
+        active: &[bool; B],
+    ) {
+        match self.least_squares.as_mut() {
+            None => {
+                for i in 0..B {
+                    if active[i] {
+                        estimates[i] += dt * gains.gamma_inverse[i] * tracking[i];
+                    }
+                }
+            }
+            Some(ls) => {
+                let CompositeGain::LeastSquares(settings) = self.settings.gain else {
+                    unreachable!("a least-squares state belongs to the least-squares gain")
+                };
+                let none = [false; N];
+                let rows = Rows { w: &[[0.0; B]; N], tau_f: &[0.0; N], used: &none };
+                ls.step(&settings, gains, dt, self.settings.weight, &rows, false, estimates, tracking, active);
             }
         }
     }

@@ -52,6 +52,8 @@ pub struct JsonReport {
     pub saturated_samples: usize,
     /// Simulated time (s).
     pub simulated_seconds: f64,
+    /// What the controller measured: `ideal` (positions and exact velocity) or `encoder` (the count alone).
+    pub sensing: String,
 }
 
 impl JsonReport {
@@ -63,6 +65,7 @@ impl JsonReport {
             max_tracking_error: report.max_tracking_error.to_vec(),
             saturated_samples: report.saturated_samples,
             simulated_seconds: report.simulated_seconds,
+            sensing: report.sensing.to_string(),
         }
     }
 
