@@ -70,23 +70,29 @@ impl EncoderEstimation {
                 "tracking_degree",
                 self.tracking_degree,
                 self.tracking_degree >= 1 && self.tracking_degree < self.tracking_samples,
-                "at least 1 and below tracking_samples",
+                "at least 1, below tracking_samples, at most MAX_DEGREE",
             ),
             ("smoothing_half_width", self.smoothing_half_width, self.smoothing_half_width >= 1, "at least 1"),
             (
                 "smoothing_degree",
                 self.smoothing_degree,
                 self.smoothing_degree >= 1 && self.smoothing_degree < 2 * self.smoothing_half_width + 1,
-                "at least 1 and below 2 × smoothing_half_width + 1",
+                "at least 1, below 2 × smoothing_half_width + 1, at most MAX_DEGREE",
             ),
         ];
-        bad.into_iter().find(|(_, v, ok, _)| !ok || *v > MAX_WINDOW).map(|(s, v, _, r)| (s, v, r))
+        let too_large = |setting: &str, v: usize| {
+            if setting.ends_with("degree") { v > MAX_DEGREE } else { v > MAX_WINDOW }
+        };
+        bad.into_iter().find(|(s, v, ok, _)| !ok || too_large(s, *v)).map(|(s, v, _, r)| (s, v, r))
     }
 }
 
-/// The longest window (samples) and highest degree the estimator takes: beyond them the normal equations of the
-/// fit lose their accuracy, and no controller needs them.
+/// The longest window (samples) the estimator takes; no controller needs more.
 pub const MAX_WINDOW: usize = 401;
+
+/// The highest degree of a fit: beyond it the normal equations lose their accuracy (and a velocity estimate gains
+/// nothing from it).
+pub const MAX_DEGREE: usize = 6;
 
 /// Position and velocity at an instant in the past.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -301,9 +307,11 @@ mod tests {
         assert_eq!((slow.tracking_samples, slow.smoothing_half_width), (2, 6));
         for (bad, name) in [
             (EncoderEstimation { tracking_samples: 1, ..good }, "tracking_samples"),
-            (EncoderEstimation { tracking_degree: 2, ..good }, "tracking_degree"),
+            (EncoderEstimation { tracking_degree: 4, ..good }, "tracking_degree"),
+            (EncoderEstimation { tracking_samples: 20, tracking_degree: 9, ..good }, "tracking_degree"),
             (EncoderEstimation { smoothing_half_width: 0, ..good }, "smoothing_half_width"),
-            (EncoderEstimation { smoothing_degree: 21, ..good }, "smoothing_degree"),
+            (EncoderEstimation { smoothing_half_width: 2, smoothing_degree: 5, ..good }, "smoothing_degree"),
+            (EncoderEstimation { smoothing_degree: 7, ..good }, "smoothing_degree"),
             (EncoderEstimation { smoothing_half_width: 1000, ..good }, "smoothing_half_width"),
         ] {
             match EncoderEstimator::<1>::new(bad, 1e-3) {

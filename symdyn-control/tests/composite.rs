@@ -10,6 +10,7 @@ mod common;
 
 use common::{run, scara_fourier, scara_gains};
 use generated::{Emps, Scara};
+use symdyn_control::estimation::EncoderEstimation;
 use symdyn_control::strategy::influences_from_model;
 use symdyn_control::{
     CompositeAdaptation, CompositeGain, ControlError, Controller, LeastSquaresGain, Measurement, Phase, Reference,
@@ -177,4 +178,77 @@ fn bad_composite_settings_are_errors_naming_the_setting() {
     // The gradient form has no gain matrix.
     let c = SlotineLi::new(Scara, gains(), truth).and_then(|c| c.with_composite(CompositeAdaptation::new(0.02, 1.0)));
     assert!(c.expect("valid").least_squares_gain().is_none());
+}
+
+/// A controller that sees the positions but a velocity of its wrapper's choosing.
+struct Sees<C, F> {
+    inner: C,
+    velocity: F,
+}
+
+impl<C: Controller<4>, F: FnMut(&Measurement<4>, f64) -> [f64; 4]> Controller<4> for Sees<C, F> {
+    fn step(&mut self, t: f64, dt: f64, measured: &Measurement<4>, reference: &Reference<4>) -> [f64; 4] {
+        let m = Measurement { q: measured.q, qd: (self.velocity)(measured, dt) };
+        self.inner.step(t, dt, &m, reference)
+    }
+    fn estimates(&self) -> Option<&[f64]> {
+        self.inner.estimates()
+    }
+}
+
+/// With encoder estimation the controller's velocity is its own: whatever the measurement says of the velocity
+/// (here the truth, or zero), the torques and estimates are the same, bit for bit.
+#[test]
+fn encoder_estimation_ignores_the_measured_velocity() {
+    let truth = Scara.nominal_base_parameters();
+    let dt = 0.005;
+    let make = || {
+        SlotineLi::new(Scara, gains(), truth.map(|b| 5.0 * b))
+            .and_then(|c| c.with_composite(least_squares()))
+            .and_then(|c| c.with_encoder_estimation(EncoderEstimation::for_period(dt), dt))
+            .expect("valid")
+    };
+    let mut told = make();
+    let mut blind = Sees { inner: make(), velocity: |_: &Measurement<4>, _| [0.0; 4] };
+    run(&Scara, &truth, &mut told, &scara_fourier(), dt, 4, 2.0, 1.0);
+    run(&Scara, &truth, &mut blind, &scara_fourier(), dt, 4, 2.0, 1.0);
+    assert_eq!(told.estimates(), blind.estimates());
+    assert_ne!(told.estimates(), Some(&truth.map(|b| 5.0 * b)[..]), "the estimates moved");
+}
+
+/// From 5× estimates, with the velocity estimated from the positions alone: the delayed zero-phase estimate of the
+/// prediction converges like the exact velocity (within 1 % after 10 s), while the same controller given a velocity
+/// from the position difference through a 50 Hz low-pass (its lag read as inertia) ends several times further off.
+#[test]
+fn encoder_estimation_converges_where_a_lagging_velocity_biases() {
+    let truth = Scara.nominal_base_parameters();
+    let dt = 0.002;
+    let initial = truth.map(|b| 5.0 * b);
+    let make = || SlotineLi::new(Scara, gains(), initial).and_then(|c| c.with_composite(least_squares()));
+    let mut encoder =
+        make().and_then(|c| c.with_encoder_estimation(EncoderEstimation::for_period(dt), dt)).expect("valid");
+    let a = (-2.0 * std::f64::consts::PI * 50.0 * dt).exp();
+    let (mut previous, mut filtered): (Option<[f64; 4]>, [f64; 4]) = (None, [0.0; 4]);
+    let lowpass = move |m: &Measurement<4>, dt: f64| {
+        match previous {
+            None => filtered = m.qd,
+            Some(p) => {
+                for j in 0..4 {
+                    filtered[j] = a * filtered[j] + (1.0 - a) * (m.q[j] - p[j]) / dt;
+                }
+            }
+        }
+        previous = Some(m.q);
+        filtered
+    };
+    let mut lagging = Sees { inner: make().expect("valid"), velocity: lowpass };
+    run(&Scara, &truth, &mut encoder, &scara_fourier(), dt, 2, 10.0, 1.0);
+    run(&Scara, &truth, &mut lagging, &scara_fourier(), dt, 2, 10.0, 1.0);
+    let (e, l) = (
+        worst_relative_error(encoder.estimates().expect("adaptive"), &truth),
+        worst_relative_error(lagging.estimates().expect("adaptive"), &truth),
+    );
+    eprintln!("after 10 s from 5×: worst relative error, encoder estimation {e:.2e}, lagging velocity {l:.2e}");
+    assert!(e <= 0.01, "encoder estimation: worst relative error {e}");
+    assert!(l >= 3.0 * e, "the lagging velocity did not bias the estimates: {l} against {e}");
 }
