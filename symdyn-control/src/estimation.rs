@@ -186,6 +186,14 @@ impl<const N: usize> EncoderEstimator<N> {
         Some(std::array::from_fn(|j| (self.back(0)[j] - self.back(1)[j]) / self.sample_period))
     }
 
+    /// The causal estimate's lag (s): on a motion of constant acceleration `a` it reads `v(t) − a · lag`
+    /// (`(m − 1) T_s / 2` for the straight line through `m` samples, 0 for a fit of degree 2 or more), so that
+    /// `velocity + lag · a` with a known acceleration (the reference's) puts it back at the instant.
+    pub fn velocity_lag(&self) -> f64 {
+        let ts = self.sample_period;
+        -0.5 * self.slope.iter().enumerate().map(|(i, w)| w * (i as f64 * ts).powi(2)).sum::<f64>()
+    }
+
     /// Position and velocity `h` samples back from the centred fit, once `2h + 1` samples are in.
     pub fn delayed(&self) -> Option<Delayed<N>> {
         let w = self.centre_value.len();

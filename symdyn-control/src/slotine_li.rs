@@ -31,7 +31,8 @@
 //! A real drive gives the encoder count at each sampling instant and nothing else. With
 //! [`SlotineLi::with_encoder_estimation`] the controller ignores the measurement's velocity and estimates it from
 //! the positions ([`crate::estimation`]) in two ways, one for each use: the law (torque, tracking update, hold
-//! lead) runs on a causal estimate at the instant; the composite prediction forms its rows `h` samples in the
+//! lead) runs on a causal estimate, put back at the instant with the reference's acceleration times the estimate's
+//! lag ([`EncoderEstimator::velocity_lag`]); the composite prediction forms its rows `h` samples in the
 //! past from a centred, zero-phase fit, with the torque that was held then (the controller keeps its last `h + 1`
 //! outputs). At the first instant, with one position, the velocity is taken to be the reference's: the loop
 //! starts on its reference. Filter lag in a velocity used by the prediction would read as inertia — a velocity late by `δ` makes
@@ -522,7 +523,12 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for Slot
                 e.push(measured.q);
                 // Before a second position there is no velocity to estimate: the controller starts on its
                 // reference, as the loop is started.
-                estimated = Measurement { q: measured.q, qd: e.velocity().unwrap_or(reference.qd) };
+                let lag = e.velocity_lag();
+                let qd = match e.velocity() {
+                    Some(v) => std::array::from_fn(|j| v[j] + lag * reference.qdd[j]),
+                    None => reference.qd,
+                };
+                estimated = Measurement { q: measured.q, qd };
                 sample = e.delayed().and_then(|d| {
                     self.outputs.get(d.delay).map(|held| PredictionSample { q: d.q, qd: d.qd, held: *held })
                 });

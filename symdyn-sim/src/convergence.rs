@@ -115,8 +115,9 @@
 //! [`Sensing::Encoder`] (the default) gives the controller exactly that (the counts of `q + n` with optional white
 //! position noise `n`, [`EncoderSensing::position_noise`]) and the controller estimates the velocity itself
 //! ([`SlotineLi::with_encoder_estimation`], [`symdyn_control::estimation`]): the law on a causal straight-line fit
-//! of the last 3 ms of positions, the composite prediction on a centred cubic fit over ±30 ms, formed 30 ms in the
-//! past with the torque held then. [`Sensing::Ideal`] adds the exact velocity (an ideal tachometer), or with
+//! of the last 3 ms of positions, put back at the instant with the reference's acceleration (the line is late by
+//! half its window), the composite prediction on a centred cubic fit over ±30 ms, formed 30 ms in the past with the
+//! torque held then. [`Sensing::Ideal`] adds the exact velocity (an ideal tachometer), or with
 //! [`ConvergenceConfig::velocity`] a filtered difference of the counts. Measured (worst judged error, 60 s, 5×
 //! estimates, no saturated sample unless said):
 //!
@@ -124,9 +125,15 @@
 //! |---|---|---|
 //! | ideal tachometer | 1.76 % (MXR2) | 0.75 % |
 //! | ideal, velocity = encoder difference through a 100 Hz low-pass (the law and the prediction) | 11.0 % (IA2) | 36.6 % (XYR2) |
-//! | encoder only (the default) | 0.58 % (IA3) | 0.70 % (MXR3) |
-//! | encoder only, white position noise of one count | 0.90 % (MXR2) | 0.92 % (XYR2) |
-//! | encoder only, three counts of noise | 3.08 % (ZZR2) | 6.70 % (XZR3), 10 saturated samples |
+//! | encoder only (the default) | 0.65 % (IA3) | 0.47 % (XZR3) |
+//! | encoder only, white position noise of one count | 0.78 % (IA3) | 0.96 % (XYR2) |
+//! | encoder only, three counts of noise | 2.44 % (ZZR2) | 6.46 % (XZR3), 13 saturated samples |
+//!
+//! The tracking over the last tenth of the run is the ideal tachometer's (SCARA 3·10⁻⁵ … 5·10⁻⁵ rad, PUMA 1·10⁻⁵ …
+//! 3·10⁻⁵ rad; up to 7·10⁻⁵ with a count of noise); without the acceleration term the causal line's lag doubles
+//! to quintuples it. The 6-DOF PUMA by the multistep procedure ([`run_multistep`], 60 s each step): worst judged
+//! error 0.51 % (arm) and 2.93 % (ZZR4, whole robot), no saturated sample (ideal: 0.65 % and 2.11 %); the payload
+//! procedure (2 kg on link 6): mass 1.99971 kg, worst tuned parameter 0.93 % (ideal 0.98 %).
 //!
 //! Why the split works: a velocity estimate late by `δ` makes the prediction's `H q̇` look like `H (q̇ − δ q̈)`, an
 //! error proportional to the acceleration that the least-squares fit takes for inertia (the filtered difference's
@@ -134,8 +141,8 @@
 //! alike only delays the learning. The law needs its velocity now, so it keeps a causal estimate, and the
 //! prediction term, which carries the estimates (weight `κ` = 10⁴), never sees that estimate's lag. The windows
 //! trade noise against the loop's own motion: ±100 ms at 5 ms smooths the SCARA's tracking-error dynamics, which the
-//! torque keeps, and its estimates diverge; a 5 ms causal line at 1 ms adds a sample of lag and costs the PUMA
-//! 2.7 %.
+//! torque keeps, and its estimates diverge; a 5 ms causal line at 1 ms costs the PUMA 2.7 %, a 2 ms one saturates
+//! the 6-DOF arm's amplifiers (its velocity noise times `K_D`).
 //!
 //! # The judged error
 //!

@@ -122,11 +122,11 @@ mod release {
             let mut c = scara();
             noisy(&mut c.sensing);
             let r = convergence::run(Scara, &c, &mut |_| {}).expect("runs");
-            assert_converged(&format!("SCARA, noise seed {seed}"), &r, 0.10, &[0.01, 0.005, 0.002, 0.01], 1e-3);
+            assert_converged(&format!("SCARA, noise seed {seed}"), &r, 0.10, &[0.01, 0.005, 0.002, 0.01], 2e-4);
             let mut c = puma3();
             noisy(&mut c.sensing);
             let r = convergence::run(Puma5603Dof, &c, &mut |_| {}).expect("runs");
-            assert_converged(&format!("PUMA 3-DOF, noise seed {seed}"), &r, 0.10, &[0.005, 0.005, 0.005], 1e-3);
+            assert_converged(&format!("PUMA 3-DOF, noise seed {seed}"), &r, 0.10, &[0.005, 0.005, 0.005], 2e-4);
         }
     }
 
