@@ -141,8 +141,8 @@
 //! alike only delays the learning. The law needs its velocity now, so it keeps a causal estimate, and the
 //! prediction term, which carries the estimates (weight `κ` = 10⁴), never sees that estimate's lag. The windows
 //! trade noise against the loop's own motion: ±100 ms at 5 ms smooths the SCARA's tracking-error dynamics, which the
-//! torque keeps, and its estimates diverge; a 5 ms causal line at 1 ms costs the PUMA 2.7 %, a 2 ms one saturates
-//! the 6-DOF arm's amplifiers (its velocity noise times `K_D`).
+//! torque keeps, and its estimates diverge; without the acceleration term a 5 ms causal line at 1 ms costs the PUMA
+//! 2.7 %, and a 2 ms one saturates the 6-DOF arm's amplifiers (its velocity noise times `K_D`).
 //!
 //! # The judged error
 //!
