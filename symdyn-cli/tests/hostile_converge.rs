@@ -119,15 +119,17 @@ fn range_cases() -> Vec<Case> {
             .fails(&["--scale", "1e-9", "[0.001, 1000]"])
             .within(10),
         Case::new("converge: a velocity filter of 1e-300 Hz")
-            .args(&scara(&["--velocity-cutoff", "1e-300", "--duration", "0.2"]))
+            .args(&scara(&["--sensing", "ideal", "--velocity-cutoff", "1e-300", "--duration", "0.2"]))
             .fails(&["--velocity-cutoff", "1e-300", "fastest harmonic"])
             .within(10),
         Case::new("converge: a velocity filter below the motion")
-            .args(&["converge", "puma560_3dof", "--velocity-cutoff", "0.1", "--duration", "0.2"])
+            .args(&["converge", "puma560_3dof", "--sensing", "ideal", "--velocity-cutoff", "0.1", "--duration", "0.2"])
             .fails(&["--velocity-cutoff", "0.1", "fastest harmonic"])
             .within(10),
+        // With an exact velocity the loop leaves its bounds within the second; the encoder-only controller stays
+        // inside them for this second, and its far-off estimates are printed.
         Case::new("converge: estimates a thousand times too large diverge, named")
-            .args(&scara(&["--scale", "1000", "--duration", "1"]))
+            .args(&scara(&["--sensing", "ideal", "--scale", "1000", "--duration", "1"]))
             .fails(&["the convergence run of `scara` failed", "diverged at t = ", "of q3", "divergence bounds"])
             .within(60),
     ]
@@ -309,7 +311,7 @@ fn output_cases() -> Vec<Case> {
             .succeeds(&["M4"])
             .within(60),
         Case::new("converge: a short filtered-velocity run of the 3-DOF PUMA")
-            .args(&["converge", "puma560_3dof", "--velocity-cutoff", "50", "--duration", "0.2"])
+            .args(&["converge", "puma560_3dof", "--sensing", "ideal", "--velocity-cutoff", "50", "--duration", "0.2"])
             .succeeds(&["worst judged error"])
             .within(60),
         Case::new("converge: a short multistep run with logs and figures of both steps")
