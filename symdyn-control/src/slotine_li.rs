@@ -54,7 +54,7 @@
 
 pub mod composite;
 
-pub use composite::{CompositeAdaptation, CompositeGain, LeastSquaresGain};
+pub use composite::{CompositeAdaptation, CompositeGain, LeastSquaresGain, PredictionStep};
 
 pub use crate::gains::SlotineLiGains;
 
@@ -244,6 +244,12 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
     /// The least-squares gain `P` of the composite adaptation (row `i`, column `k`), `None` without one.
     pub fn least_squares_gain(&self) -> Option<&[[f64; B]; B]> {
         self.composite.as_ref().and_then(|c| c.gain_matrix())
+    }
+
+    /// What the least-squares composite update did at the last step (its rows, weights and tracking term; see
+    /// [`PredictionStep`]), `None` before the first step and without a least-squares composite adaptation.
+    pub fn prediction_step(&self) -> Option<&PredictionStep<N, B>> {
+        self.composite.as_ref().and_then(|c| c.last_step())
     }
 
     /// Evaluates the law (torque and tracking update) at `fraction` of the sampling period ahead of the instant

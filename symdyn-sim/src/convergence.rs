@@ -124,6 +124,7 @@
 //! joint's torque, and otherwise an error that carries no more torque than a 5 % error of such a parameter would
 //! (0.05 % of the joint's RMS torque). A parameter that acts on no joint has share 0 and is judged 0.
 
+pub mod information;
 mod linear;
 pub mod multistep;
 pub mod payload;
@@ -142,9 +143,10 @@ use symdyn_control::{
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
 use crate::simulation::{
-    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, RunBudget, RunSize, RunTooLarge, SimError, Simulation,
-    VelocityMeasurement,
+    Actuation, CoulombFriction, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, RunBudget, RunSize, RunTooLarge, SimError,
+    Simulation, VelocityMeasurement,
 };
+use information::{InformationObserver, Observed};
 
 /// Which reference motion the test runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -213,6 +215,13 @@ pub struct ConvergenceConfig<const N: usize, const B: usize> {
     pub back_emf_feedforward: bool,
     /// Drive the joints with the commanded torques directly (no motors, converters or encoders) instead.
     pub ideal_actuators: bool,
+    /// The drives' D/A resolution (bits, 1…31); `None`: the sized drives' (12). 31 bits is an ideal converter, for
+    /// telling what quantization costs.
+    pub dac_bits: Option<u32>,
+    /// Encoders on the drives (`false`: exact positions, for telling what the counts cost).
+    pub encoders: bool,
+    /// The plant's Coulomb friction (the simulator's default: smoothed at 1 mrad/s).
+    pub coulomb_friction: CoulombFriction,
     /// How the controller's velocity is measured.
     pub velocity: VelocityMeasurement,
     /// The plant's true base parameters; `None`: the model's nominal ones.
@@ -335,6 +344,33 @@ pub struct ParameterRow {
     /// The judged error (see the module docs): `|estimated − real| / |real|` for a parameter that carries at least
     /// [`SIGNIFICANT_TORQUE_SHARE`] of some joint's torque, else `error_torque_share / SIGNIFICANT_TORQUE_SHARE`.
     pub judged_error: f64,
+    /// The magnitude the judged error is relative to, `judged_error = |estimated − real| / judged_scale`: `|real|`
+    /// where the parameter is significant, else the value that would carry [`SIGNIFICANT_TORQUE_SHARE`]; infinite
+    /// for a parameter that acts on no joint.
+    pub judged_scale: f64,
+    /// The parts of the estimate error from the fit's information along the run (see [`information`]); `None`
+    /// without a least-squares composite adaptation.
+    pub bias: Option<BiasParts>,
+}
+
+/// A parameter's estimate error split by the information along the run ([`information::Information`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BiasParts {
+    /// What is left of the initial error.
+    pub prior: f64,
+    /// The bias the prediction rows' residuals at the true parameters leave (the predicted bias).
+    pub residual: f64,
+    /// The tracking term's pull.
+    pub tracking: f64,
+    /// The standard error at the residuals' level.
+    pub standard_error: f64,
+}
+
+impl BiasParts {
+    /// The predicted estimate error, `prior + residual + tracking`.
+    pub fn predicted_error(&self) -> f64 {
+        self.prior + self.residual + self.tracking
+    }
 }
 
 /// A parameter carrying at least this share of some joint's RMS torque is judged by its relative error; below it,
@@ -362,6 +398,23 @@ pub struct ConvergenceReport<const N: usize> {
     pub peak_torque_use: [f64; N],
     /// Every signal at every sampling instant.
     pub log: Log<N>,
+    /// The weakest eigen-directions of the fit's information matrix in judged units (each parameter relative to
+    /// its [`ParameterRow::judged_scale`], 1 where that is infinite), weakest first; empty without a least-squares
+    /// composite adaptation.
+    pub weakest_directions: Vec<WeakDirection>,
+    /// The weighted RMS residual of the prediction rows at the true parameters (N m or N; 0 without a least-squares
+    /// composite adaptation).
+    pub residual_rms: f64,
+}
+
+/// An eigen-direction of the information matrix (see [`ConvergenceReport::weakest_directions`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeakDirection {
+    /// The information on a unit judged change along the direction (its inverse square root is the direction's
+    /// standard error in judged units when the residuals have unit weighted variance).
+    pub eigenvalue: f64,
+    /// The direction's components, parameter by parameter (unit vector in judged units).
+    pub components: Vec<(&'static str, f64)>,
 }
 
 impl<const N: usize> ConvergenceReport<N> {
@@ -410,6 +463,9 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             drive_margin: 1.0,
             back_emf_feedforward: true,
             ideal_actuators: false,
+            dac_bits: None,
+            encoders: true,
+            coulomb_friction: CoulombFriction::default(),
             velocity: VelocityMeasurement::Exact,
             true_parameters: None,
             initial_estimates: None,
@@ -543,6 +599,16 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             && !(v.is_finite() && v > 0.0)
         {
             return bad("coulomb_smoothing", v, positive);
+        }
+        if let Some(bits) = self.dac_bits
+            && !(1..=31).contains(&bits)
+        {
+            return bad("dac_bits", bits as f64, "1…31");
+        }
+        if let CoulombFriction::Smooth { velocity } = self.coulomb_friction
+            && !(velocity.is_finite() && velocity > 0.0)
+        {
+            return bad("coulomb_friction.velocity", velocity, positive);
         }
         for (setting, values) in
             [("true_parameters", &self.true_parameters), ("initial_estimates", &self.initial_estimates)]
@@ -807,6 +873,13 @@ pub fn parameter_rows<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, con
             } else {
                 error_torque_share / SIGNIFICANT_TORQUE_SHARE
             };
+            let judged_scale = if torque_share >= SIGNIFICANT_TORQUE_SHARE {
+                real.abs()
+            } else if sensitivity > 0.0 {
+                SIGNIFICANT_TORQUE_SHARE / sensitivity
+            } else {
+                f64::INFINITY
+            };
             ParameterRow {
                 name: names[i],
                 real,
@@ -816,6 +889,8 @@ pub fn parameter_rows<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, con
                 torque_share,
                 error_torque_share,
                 judged_error,
+                judged_scale,
+                bias: None,
             }
         })
         .collect()
@@ -860,6 +935,14 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     if config.back_emf_feedforward {
         drives.joints = drives.joints.map(|d| d.with_back_emf_feedforward());
     }
+    for d in &mut drives.joints {
+        if let Some(bits) = config.dac_bits {
+            d.dac.bits = bits;
+        }
+        if !config.encoders {
+            d.encoder = None;
+        }
+    }
     let strategy = match &config.strategy {
         Some(s) => s.clone(),
         None => Strategy::default_for(
@@ -880,10 +963,41 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     let actuation = if config.ideal_actuators { Actuation::Ideal } else { Actuation::Drives(drives) };
     let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?
         .with_velocity_measurement(config.velocity)
+        .with_coulomb_friction(config.coulomb_friction)
         .with_budget(config.budget);
-    let log = sim.run_with_progress(&mut controller, &trajectory, config.duration, progress)?;
+    let mut observer = InformationObserver::new(truth, initial, controller.gains().gamma_inverse);
+    let mut observed = Observed { controller: &mut controller, observer: &mut observer };
+    let log = sim.run_with_progress(&mut observed, &trajectory, config.duration, progress)?;
     let estimated = log.final_estimates().map(<[f64]>::to_vec).unwrap_or_default();
-    let parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);
+    let mut parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);
+    let least_squares =
+        config.composite.is_some_and(|c| matches!(c.gain, symdyn_control::CompositeGain::LeastSquares(_)));
+    let (mut weakest_directions, mut residual_rms) = (Vec::new(), 0.0);
+    if let (true, Some(c)) = (least_squares, config.composite) {
+        let info = observer.information(c.filter_time_constant, config.sample_period);
+        for (i, row) in parameters.iter_mut().enumerate() {
+            row.bias = Some(BiasParts {
+                prior: info.prior[i],
+                residual: info.residual[i],
+                tracking: info.tracking[i],
+                standard_error: info.standard_error[i],
+            });
+        }
+        let scale: [f64; B] = std::array::from_fn(|i| {
+            let s = parameters[i].judged_scale;
+            if s.is_finite() && s > 0.0 { s } else { 1.0 }
+        });
+        let names = model.base_parameter_names();
+        weakest_directions = info
+            .weakest_directions(&scale, 3)
+            .into_iter()
+            .map(|d| WeakDirection {
+                eigenvalue: d.eigenvalue,
+                components: names.iter().copied().zip(d.vector).collect(),
+            })
+            .collect();
+        residual_rms = info.residual_rms;
+    }
     let drive_peak_torque = drives.joints.map(|d| d.peak_torque());
     let mut peak_torque_use = [0.0_f64; N];
     let mut final_tracking_error = [0.0_f64; N];
@@ -906,5 +1020,7 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
         drive_peak_torque,
         peak_torque_use,
         log,
+        weakest_directions,
+        residual_rms,
     })
 }

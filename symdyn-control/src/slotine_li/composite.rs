@@ -159,6 +159,29 @@ struct LeastSquaresState<const B: usize> {
     active_seen: [bool; B],
 }
 
+/// What the least-squares update did at the last sampling instant, in the order it did it (for diagnostics that
+/// follow the fit along a run, e.g. its information matrix and the bias of its residuals): the rates `Γ⁻¹` it
+/// scaled `P` to, then the tracking increment `dt · P · tracking`, then one recursive least-squares row per used
+/// joint `j` with weight `weight[j] = dt κ / K_D,j` on `τ_f,j = W_f,j α`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PredictionStep<const N: usize, const B: usize> {
+    /// The sampling period `dt` of the instant (s).
+    pub dt: f64,
+    /// The rates `Γ⁻¹` in force (the strategy may change them; `P` is rescaled when it does).
+    pub gamma_inverse: [f64; B],
+    /// The parameters that adapted (strategy mask and phase).
+    pub active: [bool; B],
+    /// The tracking term `Yᵀ s` (before the mask).
+    pub tracking: [f64; B],
+    /// The filtered regressor rows `W_f`.
+    pub rows: [[f64; B]; N],
+    /// The filtered torque `τ_f`.
+    pub tau_f: [f64; N],
+    /// Per joint: the least-squares weight `dt κ / K_D,j` of its row, 0 where the row was not used (before the
+    /// prediction starts, in the Coulomb deadband, or a row that carries no information on the adapting block).
+    pub weight: [f64; N],
+}
+
 /// The filters and the gain state of the composite adaptation.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct CompositeState<const N: usize, const B: usize> {
@@ -180,6 +203,8 @@ pub(crate) struct CompositeState<const N: usize, const B: usize> {
     coulomb: [bool; N],
     moving_for: [f64; N],
     least_squares: Option<LeastSquaresState<B>>,
+    /// The least-squares update of the last instant (`None` before the first and for the gradient form).
+    last_step: Option<PredictionStep<N, B>>,
 }
 
 impl<const N: usize, const B: usize> CompositeState<N, B> {
@@ -208,12 +233,18 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             coulomb: std::array::from_fn(|j| names.iter().any(|n| *n == format!("FC{}", j + 1))),
             moving_for: [0.0; N],
             least_squares,
+            last_step: None,
         }
     }
 
     /// The least-squares gain `P` (row-major), `None` for the gradient form.
     pub(crate) fn gain_matrix(&self) -> Option<&[[f64; B]; B]> {
         self.least_squares.as_ref().map(|ls| &ls.p)
+    }
+
+    /// The least-squares update of the last instant, `None` before the first and for the gradient form.
+    pub(crate) fn last_step(&self) -> Option<&PredictionStep<N, B>> {
+        self.last_step.as_ref()
     }
 
     /// One sampling instant: filters the regressor, then updates `estimates` of the `active` parameters by the
@@ -306,7 +337,17 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                     unreachable!("a least-squares state belongs to the least-squares gain")
                 };
                 let rows = Rows { w: &w, tau_f: &self.tau_f, used: &use_row };
-                ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
+                let weight =
+                    ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
+                self.last_step = Some(PredictionStep {
+                    dt,
+                    gamma_inverse: gains.gamma_inverse,
+                    active: *active,
+                    tracking: *tracking,
+                    rows: w,
+                    tau_f: self.tau_f,
+                    weight,
+                });
             }
         }
     }
@@ -332,7 +373,8 @@ impl<const B: usize> LeastSquaresState<B> {
         estimates: &mut [f64; B],
         tracking: &[f64; B],
         active: &[bool; B],
-    ) {
+    ) -> [f64; N] {
+        let mut weights = [0.0; N];
         // Rates changed by the strategy: rescale P (congruence keeps it positive definite).
         if self.gamma_seen != gains.gamma_inverse {
             let f: [f64; B] = std::array::from_fn(|i| (gains.gamma_inverse[i] / self.gamma_seen[i]).sqrt());
@@ -367,7 +409,7 @@ impl<const B: usize> LeastSquaresState<B> {
             estimates[i] += mask[i] * dt * increment;
         }
         if !predicting {
-            return;
+            return weights;
         }
         // Recursive least squares, one joint row at a time.
         let mut v = [0.0; B];
@@ -383,6 +425,7 @@ impl<const B: usize> LeastSquaresState<B> {
                 continue;
             }
             let predicted: f64 = rows.w[j].iter().zip(estimates.iter()).map(|(a, b)| a * b).sum();
+            weights[j] = r;
             let gain = r / (1.0 + r * quadratic);
             let error = rows.tau_f[j] - predicted;
             for i in 0..B {
@@ -409,6 +452,7 @@ impl<const B: usize> LeastSquaresState<B> {
                 }
             }
         }
+        weights
     }
 }
 

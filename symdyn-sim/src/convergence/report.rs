@@ -24,7 +24,10 @@ use serde::Serialize;
 
 use super::{ConvergenceConfig, ConvergenceReport, MultistepReport, Payload, PayloadReport, accuracy_percent};
 
-/// One parameter of a [`JsonReport`]: its name, true value, estimate and the paper's accuracy.
+/// One parameter of a [`JsonReport`]: its name, true value, estimate, the paper's accuracy, and for a run's base
+/// parameters the torque share, the judged error and the parts of the error from the fit's information. A value
+/// that is undefined (a true value of 0, a load's parameter, a run without least-squares adaptation) is left out
+/// of the row: the output never holds `null`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct JsonRow {
     /// The parameter's name (a base parameter, or a load's standard parameter).
@@ -37,6 +40,50 @@ pub struct JsonRow {
     /// never holds `null`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub accuracy_percent: Option<f64>,
+    /// `100 · (estimated − real) / |real|`, the plain relative error with its sign.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_percent: Option<f64>,
+    /// The largest share of a joint's RMS torque the parameter carries (%; see [`super::ParameterRow`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_share_percent: Option<f64>,
+    /// The judged error (%; see the [`super`] docs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub judged_error_percent: Option<f64>,
+    /// The predicted bias, `100 · residual part / |real|` (see [`super::information`]): the error the prediction
+    /// rows' residuals at the true parameters leave.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicted_bias_percent: Option<f64>,
+    /// The whole predicted error (prior + residual + tracking parts), `100 · / |real|`: equal to `error_percent`
+    /// where every parameter adapted throughout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicted_error_percent: Option<f64>,
+    /// The standard error at the residuals' level, `100 · / |real|`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub standard_error_percent: Option<f64>,
+}
+
+impl JsonRow {
+    /// A row with the name, values and accuracy only.
+    fn plain(name: String, real: f64, estimated: f64) -> Self {
+        JsonRow {
+            name,
+            real,
+            estimated,
+            accuracy_percent: accuracy_percent(real, estimated),
+            error_percent: None,
+            torque_share_percent: None,
+            judged_error_percent: None,
+            predicted_bias_percent: None,
+            predicted_error_percent: None,
+            standard_error_percent: None,
+        }
+    }
+}
+
+/// `100 · x / |real|`, `None` where the true value is 0 or the result is not finite.
+fn percent_of(x: f64, real: f64) -> Option<f64> {
+    let v = 100.0 * x / real.abs();
+    (real != 0.0 && v.is_finite()).then_some(v)
 }
 
 /// A run's report as one object (what `symdyn converge --json` prints).
@@ -71,11 +118,17 @@ impl JsonReport {
         let rows = report
             .parameters
             .iter()
-            .map(|p| JsonRow {
-                name: p.name.to_string(),
-                real: p.real,
-                estimated: p.estimated,
-                accuracy_percent: p.accuracy_percent,
+            .map(|p| {
+                let finite = |v: f64| v.is_finite().then_some(v);
+                JsonRow {
+                    error_percent: percent_of(p.estimated - p.real, p.real),
+                    torque_share_percent: finite(100.0 * p.torque_share),
+                    judged_error_percent: finite(100.0 * p.judged_error),
+                    predicted_bias_percent: p.bias.and_then(|b| percent_of(b.residual, p.real)),
+                    predicted_error_percent: p.bias.and_then(|b| percent_of(b.predicted_error(), p.real)),
+                    standard_error_percent: p.bias.and_then(|b| percent_of(b.standard_error, p.real)),
+                    ..JsonRow::plain(p.name.to_string(), p.real, p.estimated)
+                }
             })
             .collect();
         Self::with_rows(report, rows)
@@ -87,12 +140,7 @@ impl JsonReport {
         let rows = report
             .load
             .iter()
-            .map(|l| JsonRow {
-                name: l.name.clone(),
-                real: l.real,
-                estimated: l.estimated,
-                accuracy_percent: accuracy_percent(l.real, l.estimated),
-            })
+            .map(|l| JsonRow::plain(l.name.clone(), l.real, l.estimated))
             .collect();
         Self::with_rows(&report.run, rows)
     }
