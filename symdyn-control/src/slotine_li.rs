@@ -53,8 +53,10 @@
 //! box, which never increases the parameter error when the true values lie inside it.
 
 pub mod composite;
+pub mod drive_model;
 
 pub use composite::{CompositeAdaptation, CompositeGain, LeastSquaresGain, PredictionStep};
+pub use drive_model::PredictionDrive;
 
 pub use crate::gains::SlotineLiGains;
 
@@ -244,6 +246,28 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
     /// The least-squares gain `P` of the composite adaptation (row `i`, column `k`), `None` without one.
     pub fn least_squares_gain(&self) -> Option<&[[f64; B]; B]> {
         self.composite.as_ref().and_then(|c| c.gain_matrix())
+    }
+
+    /// Predicts with the torque the drives deliver rather than the command: each joint's command through its D/A
+    /// converter and current limit, then the current loop's lag, as `drives` describe them (see [`drive_model`]).
+    /// Needs the composite adaptation ([`SlotineLi::with_composite`]) first.
+    pub fn with_prediction_drives(mut self, drives: [PredictionDrive; N]) -> Result<Self, ControlError> {
+        for d in &drives {
+            if let Some((setting, value, requirement)) = d.first_bad_setting() {
+                return Err(ControlError::BadCompositeSetting { setting, value, requirement });
+            }
+        }
+        match self.composite.as_deref_mut() {
+            Some(c) => c.set_drives(drives),
+            None => {
+                return Err(ControlError::BadCompositeSetting {
+                    setting: "prediction drives",
+                    value: f64::NAN,
+                    requirement: "set after the composite adaptation (with_composite)",
+                });
+            }
+        }
+        Ok(self)
     }
 
     /// What the least-squares composite update did at the last step (its rows, weights and tracking term; see

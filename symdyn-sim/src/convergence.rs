@@ -136,7 +136,7 @@ pub use payload::{LoadRow, Payload, PayloadReport, run_payload};
 use symdyn_control::motion::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
 use symdyn_control::strategy::influences_from_model;
 use symdyn_control::{
-    CompositeAdaptation, ControlError, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy, StrategyError,
+    CompositeAdaptation, ControlError, PredictionDrive, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy, StrategyError,
     Trajectory, balanced_gamma_inverse,
 };
 
@@ -222,6 +222,12 @@ pub struct ConvergenceConfig<const N: usize, const B: usize> {
     pub encoders: bool,
     /// The plant's Coulomb friction (the simulator's default: smoothed at 1 mrad/s).
     pub coulomb_friction: CoulombFriction,
+    /// The composite prediction uses the torque of the D/A code the controller sends (clamped to the current
+    /// limit) instead of the command ([`SlotineLi::with_prediction_drives`]); with drives only.
+    pub predict_dac: bool,
+    /// The composite prediction passes that torque through the current loop's lag `1/ω_c` of the drive
+    /// description; with drives only.
+    pub predict_current_lag: bool,
     /// How the controller's velocity is measured.
     pub velocity: VelocityMeasurement,
     /// The plant's true base parameters; `None`: the model's nominal ones.
@@ -466,6 +472,8 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             dac_bits: None,
             encoders: true,
             coulomb_friction: CoulombFriction::default(),
+            predict_dac: true,
+            predict_current_lag: true,
             velocity: VelocityMeasurement::Exact,
             true_parameters: None,
             initial_estimates: None,
@@ -959,6 +967,15 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     }
     if let Some(c) = config.composite {
         controller = controller.with_composite(c)?;
+        if !config.ideal_actuators && (config.predict_dac || config.predict_current_lag) {
+            controller = controller.with_prediction_drives(drives.joints.map(|d| PredictionDrive {
+                torque_per_ampere: d.torque_per_ampere(),
+                dac_step: if config.predict_dac { d.dac.step() } else { 0.0 },
+                dac_bits: d.dac.bits,
+                current_limit: if config.predict_dac { d.current_limit } else { f64::INFINITY },
+                time_constant: if config.predict_current_lag { 1.0 / d.current_loop_bandwidth() } else { 0.0 },
+            }))?;
+        }
     }
     let actuation = if config.ideal_actuators { Actuation::Ideal } else { Actuation::Drives(drives) };
     let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?

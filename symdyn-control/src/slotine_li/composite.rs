@@ -64,6 +64,7 @@
 //!   scales `P` as `P_ik · √(f_i f_k)`, so "lowering the rate" of a group lowers its gain.
 
 use crate::slotine_li::SlotineLiGains;
+use crate::slotine_li::drive_model::PredictionDrive;
 use crate::{Measurement, RobotModel};
 
 /// The central-difference step `ε` (s) of `Ḣ q̇` along the measured velocity: a displacement of `ε |q̇|`, 3·10⁻⁴
@@ -205,6 +206,11 @@ pub(crate) struct CompositeState<const N: usize, const B: usize> {
     least_squares: Option<LeastSquaresState<B>>,
     /// The least-squares update of the last instant (`None` before the first and for the gradient form).
     last_step: Option<PredictionStep<N, B>>,
+    /// The drives as the controller knows them: the torque of the prediction is the D/A code's, through the
+    /// current loop's lag ([`super::drive_model`]); `None`: the command itself.
+    drives: Option<[PredictionDrive; N]>,
+    /// The delivered torque of the drive model.
+    delivered: [f64; N],
 }
 
 impl<const N: usize, const B: usize> CompositeState<N, B> {
@@ -234,7 +240,14 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             moving_for: [0.0; N],
             least_squares,
             last_step: None,
+            drives: None,
+            delivered: [0.0; N],
         }
+    }
+
+    /// Predicts with the torque that `drives` deliver for the commands (see [`super::drive_model`]).
+    pub(crate) fn set_drives(&mut self, drives: [PredictionDrive; N]) {
+        self.drives = Some(drives);
     }
 
     /// The least-squares gain `P` (row-major), `None` for the gradient form.
@@ -268,6 +281,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             self.w1_f = w1;
             self.w2_f = [[0.0; B]; N];
             self.tau_f = [0.0; N];
+            self.delivered = [0.0; N];
             false
         } else {
             // First-order low-pass over one period: zero-order hold for the held torque, first-order hold for
@@ -280,7 +294,13 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                     self.w1_f[j][i] = a * self.w1_f[j][i] + (1.0 - a) * p1 + ramp * (w1[j][i] - p1);
                     self.w2_f[j][i] = a * self.w2_f[j][i] + (1.0 - a) * p2 + ramp * (w2[j][i] - p2);
                 }
-                self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * self.last_tau[j];
+                match &self.drives {
+                    None => self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * self.last_tau[j],
+                    Some(d) => {
+                        let held = d[j].set_point_torque(self.last_tau[j]);
+                        d[j].advance(dt, t_f, held, &mut self.delivered[j], &mut self.tau_f[j]);
+                    }
+                }
             }
             self.elapsed += dt;
             self.elapsed >= self.settings.start_after && self.settings.weight > 0.0
