@@ -19,11 +19,21 @@ fn assert_figures(dir: &Path, prefix: &str) {
 }
 
 /// Parses stdout as exactly one JSON value and checks that it is the documented object for `robot` with `joints`
-/// tracking errors and `seconds` simulated, its rows exactly `name, real, estimated, accuracy_percent` with the
-/// paper's accuracy (no `accuracy_percent` where the real or the estimated value is 0); returns the rows.
-fn documented_object(out: &Output, robot: &str, joints: usize, seconds: f64) -> Vec<serde_json::Value> {
+/// tracking errors and `seconds` simulated, no `null` anywhere; returns the rows. Every row has `name, real,
+/// estimated` and `accuracy_percent` with the paper's accuracy (none where the real or the estimated value is 0);
+/// with `base_rows` (a run's base parameters, not a load's) also `torque_share_percent` and `judged_error_percent`,
+/// and where the real value is not 0 the signed `error_percent` and the information's `predicted_bias_percent`,
+/// `predicted_error_percent` (equal to `error_percent`: the parts add up to the error) and `standard_error_percent`.
+fn documented_object(
+    out: &Output,
+    robot: &str,
+    joints: usize,
+    seconds: f64,
+    base_rows: bool,
+) -> Vec<serde_json::Value> {
     assert!(out.status.success(), "converge failed:\n{}", stderr(out));
     let text = stdout(out);
+    assert!(!text.contains("null"), "the JSON holds null:\n{text}");
     let value: serde_json::Value =
         serde_json::from_str(&text).unwrap_or_else(|e| panic!("stdout is not one JSON value ({e}):\n{text}"));
     let object = value.as_object().expect("an object");
@@ -36,13 +46,29 @@ fn documented_object(out: &Output, robot: &str, joints: usize, seconds: f64) -> 
         let mut keys: Vec<&str> = p.as_object().expect("row").keys().map(String::as_str).collect();
         keys.sort_unstable();
         let (real, estimated) = (p["real"].as_f64().unwrap(), p["estimated"].as_f64().unwrap());
-        if real == 0.0 || estimated == 0.0 {
-            assert_eq!(keys, ["estimated", "name", "real"], "no accuracy where a value is 0: {p}");
-        } else {
-            assert_eq!(keys, ["accuracy_percent", "estimated", "name", "real"]);
+        let mut want = vec!["estimated", "name", "real"];
+        if real != 0.0 && estimated != 0.0 {
+            want.push("accuracy_percent");
             let a = p["accuracy_percent"].as_f64().expect("a number");
             assert!((a - 100.0 * real / estimated).abs() <= 1e-9 * a.abs().max(1.0), "{p}");
         }
+        if base_rows {
+            want.extend(["torque_share_percent", "judged_error_percent"]);
+            if real != 0.0 {
+                want.extend([
+                    "error_percent",
+                    "predicted_bias_percent",
+                    "predicted_error_percent",
+                    "standard_error_percent",
+                ]);
+                let e = p["error_percent"].as_f64().expect("a number");
+                assert!((e - 100.0 * (estimated - real) / real.abs()).abs() <= 1e-9 * e.abs().max(1.0), "{p}");
+                let predicted = p["predicted_error_percent"].as_f64().expect("a number");
+                assert!((predicted - e).abs() <= 1e-3, "the parts do not add up to the error: {p}");
+            }
+        }
+        want.sort_unstable();
+        assert_eq!(keys, want, "{p}");
     }
     assert_eq!(value["max_tracking_error"].as_array().map(Vec::len), Some(joints), "{value}");
     let got = value["simulated_seconds"].as_f64().unwrap();
@@ -58,7 +84,7 @@ fn names(rows: &[serde_json::Value]) -> Vec<&str> {
 
 #[test]
 fn json_is_exactly_the_documented_object() {
-    let rows = documented_object(&symdyn(&["converge", "scara", "--duration", "0.5", "--json"]), "scara", 4, 0.5);
+    let rows = documented_object(&symdyn(&["converge", "scara", "--duration", "0.5", "--json"]), "scara", 4, 0.5, true);
     // The SCARA's 15 base parameters, in the model's order.
     assert_eq!(rows.len(), 15, "{rows:?}");
     assert_eq!(rows[0]["name"], "ZZR1");
@@ -68,7 +94,8 @@ fn json_is_exactly_the_documented_object() {
 fn the_velocity_can_come_from_the_encoder_and_that_changes_the_run() {
     let exact = symdyn(&["converge", "scara", "--duration", "0.3", "--json"]);
     let encoder = symdyn(&["converge", "scara", "--duration", "0.3", "--json", "--velocity-cutoff", "100"]);
-    let (exact, encoder) = (documented_object(&exact, "scara", 4, 0.3), documented_object(&encoder, "scara", 4, 0.3));
+    let (exact, encoder) =
+        (documented_object(&exact, "scara", 4, 0.3, true), documented_object(&encoder, "scara", 4, 0.3, true));
     // The same run but for what the controller sees of the velocity: the estimates differ.
     assert!(exact.iter().zip(&encoder).any(|(a, b)| a["estimated"] != b["estimated"]), "{exact:?}\n{encoder:?}");
     let usage = symdyn(&["converge", "scara", "--velocity-cutoff", "0"]);
@@ -109,7 +136,7 @@ fn the_table_figures_and_log_are_written() {
 fn multistep_json_is_the_documented_object_of_the_6dof_run() {
     let out = symdyn(&["converge", "puma560", "--multistep", "--duration", "0.1", "--json"]);
     // --duration is per step: the 6-DOF run lasts 0.1 s.
-    let rows = documented_object(&out, "puma560", 6, 0.1);
+    let rows = documented_object(&out, "puma560", 6, 0.1, true);
     // The 6-DOF PUMA's 58 base parameters, in the model's order: link parameters, then the drives' terms.
     assert_eq!(rows.len(), 58, "{:?}", names(&rows));
     let got = names(&rows);
@@ -175,7 +202,7 @@ fn payload_json_has_the_loads_rows() {
         "0.1",
         "--json",
     ]);
-    let rows = documented_object(&out, "puma560", 6, 0.1);
+    let rows = documented_object(&out, "puma560", 6, 0.1, false);
     assert_eq!(names(&rows), ["XX6", "XY6", "XZ6", "YY6", "YZ6", "ZZ6", "MX6", "MY6", "MZ6", "M6"]);
     // The real values: the load's parameters about the link frame's origin (parallel axes), computed here by hand.
     let (m, [x, y, z]) = (2.0, [0.02, -0.01, 0.08]);

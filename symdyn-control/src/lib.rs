@@ -51,10 +51,8 @@ pub use motion::{Measurement, Phase, Reference, Trajectory};
 pub use pd_gravity::PdGravity;
 pub use pid::{Discretization, Pid, PidGains, PidLoop, PidTransferFunction};
 pub use slotine_li::{
-    AdaptiveState, CompositeAdaptation, CompositeGain, ContinuousTime, LeastSquaresGain, PredictionDrive, PredictionStep,
-    SlotineLi,
-    SlotineLiGains,
-    balanced_gamma_inverse, lyapunov, nonnegative_physical_bounds,
+    AdaptiveState, CompositeAdaptation, CompositeGain, ContinuousTime, LeastSquaresGain, PredictionDrive,
+    PredictionStep, SlotineLi, SlotineLiGains, balanced_gamma_inverse, lyapunov, nonnegative_physical_bounds,
 };
 pub use strategy::{PhaseMask, Strategy, StrategyError};
 pub use symdyn_model::{RobotModel, TermKind};

@@ -69,7 +69,8 @@
 //! | `κ` = 10⁴ | 0.046 | 0.037 |
 //! | + back-emf feed-forward in the drives | 0.020 | 0.015 |
 //! | + hold lead ½ | 0.018 | 0.014 |
-//! | + Coulomb deadband of the prediction, smoothing 0.005 rad/s of the law (the defaults) | 0.018 | 0.0075 |
+//! | + Coulomb deadband of the prediction, smoothing 0.005 rad/s of the law | 0.018 | 0.0075 |
+//! | + the drives' torque in the prediction: the D/A code, the current loop's lag (the defaults) | 0.0031 | 0.00072 |
 //!
 //! The paper's law on the paper's kind of motion (the cycle, 300 s) ends with the SCARA's significant parameters up
 //! to 19 % off (FV3, IA3, MXR2; the paper's Table 1: accuracy down to 31 %, P4) and the PUMA's Coulomb terms
@@ -95,6 +96,12 @@
 //!   ([`CompositeAdaptation::coulomb_deadband`], 0.01 rad/s), where the model's `F_C sign(q̇)` is not the plant's
 //!   friction; the law uses `tanh(q̇_r / 0.005)` instead of `sign(q̇_r)` ([`SlotineLi::with_coulomb_smoothing`]),
 //!   which keeps a 5× Coulomb estimate from chattering at slow speed.
+//! - **The drives' torque in the prediction** ([`SlotineLi::with_prediction_drives`],
+//!   [`ConvergenceConfig::predict_dac`], [`ConvergenceConfig::predict_current_lag`]): the torque of the prediction
+//!   is what the drive is asked for and delivers, not the command — the D/A code the controller sends (clamped to
+//!   the current limit), through the current loop's lag `1/ω_c`, both from the drive description. Without it the
+//!   small parameters end far off by their plain relative error though their judged errors are small: see "The
+//!   small parameters" below.
 //! - **Gains** from the nominal model, what a designer knows before identification: `K_D,j = 0.2 H̄_jj / T_s`,
 //!   `Λ = min(0.1/T_s, 30/s)`, `K_P = 0`, `Γ⁻¹` balanced at 3/s ([`balanced_gamma_inverse`]; with the
 //!   least-squares gain it is the initial gain and the scale of the gain bound).
@@ -123,6 +130,43 @@
 //! so `judged_i ≤ 5 %` means: within 5 % of the true value where the parameter carries at least 1 % of some
 //! joint's torque, and otherwise an error that carries no more torque than a 5 % error of such a parameter would
 //! (0.05 % of the joint's RMS torque). A parameter that acts on no joint has share 0 and is judged 0.
+//!
+//! # The small parameters: what biased them, and the drive model of the prediction
+//!
+//! With the prediction's torque the plain command, the judged errors were small (worst 1.8 % SCARA, 0.67 % PUMA)
+//! but two parameters ended far off by their plain relative error: the SCARA's ZZ4 (0.004 kg m², 0.05 % of joint
+//! 4's torque) +28.6 %, the PUMA's XYR2 (−0.0071 kg m², 0.05 % of joint 2's) +10.6 %; 180 s instead of 60 left
+//! them at +25.5 % and +13.7 %. The information along the run ([`information`]) tells why. The least-squares fit's
+//! error is exactly `I⁻¹ (d_prior + d_residual + d_tracking)` (the tests check that the parts add up to the error, to
+//! 10⁻⁶ of the initial one); for ZZ4 the residuals' bias was +31.0 % (prior −2.4 %, tracking −0.01 %),
+//! for XYR2 +10.56 % (prior +0.08 %). Switching the plant's sources off one at a time (60 s, residual part of the
+//! error):
+//!
+//! | plant | SCARA ZZ4 | PUMA XYR2 |
+//! |---|---|---|
+//! | drives, 12-bit D/A, 4096-count encoders, smoothed Coulomb | +31.0 % | +10.6 % |
+//! | ideal D/A (31 bits) | +0.04 % | +11.4 % |
+//! | exact positions (no encoder counts) | +49.9 % | −5.7 % |
+//! | exact `sign(q̇)` Coulomb friction (the SCARA has none) | +31.0 % | +10.1 % |
+//! | ideal D/A, exact positions, exact Coulomb | +0.04 % | +11.6 % |
+//! | ideal actuators (no drives) | −0.005 % | −0.38 % |
+//! | the SCARA at `T_s` = 1 ms | −6.5 % | |
+//!
+//! So the SCARA's ZZ4 was biased by the D/A quantization: a 12-bit converter over 1.25 × the current limit steps by 0.06 % of the
+//! drive's peak torque, itself 7.5 × the true peak torque (drives sized for 5× estimates), and its error, a deterministic function of the
+//! command, correlates with the regressor; the encoder counts and the sampling period only change its pattern
+//! (the standard error at the residuals' level, 4.5 %, shows how weakly the data determine ZZ4 against such
+//! residuals: it is seen almost only in the rows of joints 1 and 2, beside their inertias, and its direction with
+//! MX4, MY4, ZZR2 is the information matrix's second weakest). The PUMA's XYR2 was biased by the current loops'
+//! lag (`1/ω_c` ≈ 0.16 ms): the converter, the encoders and the friction together moved it by less than 1 point,
+//! the drives' dynamics by 12. Both are what the controller knows from the drive description, so the prediction
+//! now uses them (the defaults): with the D/A code alone ZZ4's residual bias falls to +0.05 %, XYR2's stays at
+//! +11.4 %; with the lag alone XYR2's falls to −2.3 %, ZZ4's stays at +35 %; with both ZZ4 +0.004 %, XYR2
+//! +0.003 %. Every base parameter then ends within 2.4 % of the truth by its plain relative error (60 s,
+//! ideal sensing): the SCARA worst ZZ4 −2.40 % (what remains is the prior, −2.39 %: ZZ4's information is small
+//! beside `Γ`; −0.83 % after 180 s), worst judged 0.31 % (ZZR2, before 1.76 %); the PUMA worst XZR3 1.59 %,
+//! XYR2 +0.09 %, worst judged 0.072 % (before 0.67 %). What is left of the residuals after the fix hardly depends on
+//! the plant's sources any more (ZZ4 within ±0.005 %, XYR2 within ±0.4 % for every switch above).
 
 pub mod information;
 mod linear;
@@ -136,8 +180,8 @@ pub use payload::{LoadRow, Payload, PayloadReport, run_payload};
 use symdyn_control::motion::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
 use symdyn_control::strategy::influences_from_model;
 use symdyn_control::{
-    CompositeAdaptation, ControlError, PredictionDrive, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy, StrategyError,
-    Trajectory, balanced_gamma_inverse,
+    CompositeAdaptation, ControlError, PredictionDrive, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy,
+    StrategyError, Trajectory, balanced_gamma_inverse,
 };
 
 use crate::drive::{DriveError, Drives};

@@ -30,8 +30,8 @@ fn observed_run(
     let initial = plant.map(|b| 5.0 * b);
     // The default strategy for this length: its finishing stages change the rates (and so rescale the gain) at
     // mid-run.
-    let strategy =
-        Strategy::default_for(&Scara.base_parameter_names(), &influences_from_model(&Scara, 1), duration).expect("strategy");
+    let strategy = Strategy::default_for(&Scara.base_parameter_names(), &influences_from_model(&Scara, 1), duration)
+        .expect("strategy");
     let mut controller = SlotineLi::new(Scara, config.gains, initial)
         .and_then(|c| c.with_strategy(strategy))
         .and_then(|c| c.with_hold_lead(0.5))

@@ -9,10 +9,10 @@
 mod release {
     use generated::{Puma560, Puma5603Dof, Scara};
     use symdyn_control::RobotModel;
-    use symdyn_sim::Drive;
     use symdyn_sim::convergence::{
         self, ConvergenceConfig, ConvergenceReport, MotionKind, Payload, SIGNIFICANT_TORQUE_SHARE,
     };
+    use symdyn_sim::{CoulombFriction, Drive};
 
     const PUMA_GEAR: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
 
@@ -114,6 +114,96 @@ mod release {
             .fold(("", 0.0), |a, b| if b.1 > a.1 { b } else { a });
         assert!(worst.1 > 0.10, "the paper's law ends too well: worst significant relative error {worst:?}");
         assert_eq!(r.saturated_samples, 0, "saturation {:?}", r.log.saturation_counts());
+    }
+
+    /// `|estimated − real| / |real|` of the named parameter.
+    fn relative_error<const N: usize>(r: &ConvergenceReport<N>, name: &str) -> f64 {
+        let p = r.parameters.iter().find(|p| p.name == name).expect("the parameter");
+        (p.estimated - p.real).abs() / p.real.abs()
+    }
+
+    /// The parts of the estimate error add up to the error (the information observer follows the fit exactly),
+    /// and the named parameter's error is its residual part to within `share` of the error.
+    fn assert_explained<const N: usize>(label: &str, r: &ConvergenceReport<N>, name: &str, share: f64) {
+        for p in &r.parameters {
+            let b = p.bias.expect("least-squares adaptation");
+            let error = p.estimated - p.real;
+            // The initial error (4 |real| from 5×), or the error itself where the true value is 0.
+            let scale = 4.0 * p.real.abs() + error.abs();
+            assert!(
+                (b.predicted_error() - error).abs() <= 1e-6 * scale + 1e-15,
+                "{label} {}: error {error:e}, predicted {:e}",
+                p.name,
+                b.predicted_error()
+            );
+        }
+        let p = r.parameters.iter().find(|p| p.name == name).expect("the parameter");
+        let (error, residual) = (p.estimated - p.real, p.bias.expect("parts").residual);
+        assert!(
+            (residual - error).abs() <= share * error.abs(),
+            "{label} {name}: error {error:e}, of it the residuals' bias {residual:e}"
+        );
+    }
+
+    /// With the exact velocity (ideal sensing) every base parameter ends within 5 % of the truth by its plain
+    /// relative error (the two that are 0, the SCARA's MX4 and MY4, by the judged error), the small ones too: the
+    /// SCARA's ZZ4 (0.05 % of joint 4's torque) and the PUMA's XYR2 (0.05 % of joint 2's). Without the drive model
+    /// of the prediction they end far off, and the information along the run names the source: the residuals' bias
+    /// is their whole error; it goes with an ideal D/A converter on the SCARA (12-bit quantization of a drive sized
+    /// for 5× estimates), and on the PUMA only without the drives at all (the current loops' lag: ideal converters,
+    /// exact encoders and exact Coulomb friction leave it).
+    #[test]
+    fn ideal_sensing_every_parameter_within_five_percent_of_the_truth() {
+        let scara_run = convergence::run(Scara, &scara(), &mut |_| {}).expect("runs");
+        let puma_run = convergence::run(Puma5603Dof, &puma3(), &mut |_| {}).expect("runs");
+        for (label, parameters, saturated) in [
+            ("SCARA", &scara_run.parameters, scara_run.saturated_samples),
+            ("PUMA 3-DOF", &puma_run.parameters, puma_run.saturated_samples),
+        ] {
+            assert_eq!(saturated, 0, "{label}");
+            for p in parameters {
+                match p.relative_error {
+                    Some(e) => assert!(e <= 0.05, "{label} {}: real {}, estimated {}", p.name, p.real, p.estimated),
+                    None => assert!(p.judged_error <= 0.05, "{label} {}: judged {}", p.name, p.judged_error),
+                }
+            }
+        }
+        print("SCARA, ideal sensing", &scara_run);
+        print("PUMA 3-DOF, ideal sensing", &puma_run);
+        assert_explained("SCARA", &scara_run, "ZZ4", 1.0);
+        assert_explained("PUMA", &puma_run, "XYR2", 1.0);
+
+        let without = |mut c: ConvergenceConfig<4, 15>| {
+            c.predict_dac = false;
+            c.predict_current_lag = false;
+            c
+        };
+        let plain = convergence::run(Scara, &without(scara()), &mut |_| {}).expect("runs");
+        assert!(relative_error(&plain, "ZZ4") > 0.1, "ZZ4 {}", relative_error(&plain, "ZZ4"));
+        assert_explained("SCARA without the drive model", &plain, "ZZ4", 0.2);
+        let mut ideal_dac = without(scara());
+        ideal_dac.dac_bits = Some(31);
+        let ideal_dac = convergence::run(Scara, &ideal_dac, &mut |_| {}).expect("runs");
+        let zz4 = ideal_dac.parameters.iter().find(|p| p.name == "ZZ4").expect("ZZ4");
+        let residual = zz4.bias.expect("parts").residual.abs() / zz4.real.abs();
+        assert!(residual < 0.01, "SCARA with an ideal D/A converter: ZZ4's residual bias {residual}");
+
+        let without = |mut c: ConvergenceConfig<3, 25>| {
+            c.predict_dac = false;
+            c.predict_current_lag = false;
+            c
+        };
+        let plain = convergence::run(Puma5603Dof, &without(puma3()), &mut |_| {}).expect("runs");
+        assert!(relative_error(&plain, "XYR2") > 0.05, "XYR2 {}", relative_error(&plain, "XYR2"));
+        assert_explained("PUMA without the drive model", &plain, "XYR2", 0.2);
+        let mut sensors = without(puma3());
+        (sensors.dac_bits, sensors.encoders, sensors.coulomb_friction) = (Some(31), false, CoulombFriction::Exact);
+        let sensors = convergence::run(Puma5603Dof, &sensors, &mut |_| {}).expect("runs");
+        assert!(relative_error(&sensors, "XYR2") > 0.05, "ideal converters and sensors leave XYR2's bias");
+        let mut ideal = without(puma3());
+        ideal.ideal_actuators = true;
+        let ideal = convergence::run(Puma5603Dof, &ideal, &mut |_| {}).expect("runs");
+        assert!(relative_error(&ideal, "XYR2") < 0.01, "ideal actuators: XYR2 {}", relative_error(&ideal, "XYR2"));
     }
 
     /// The 6-DOF PUMA (58 base parameters) by the paper's multistep procedure: the arm with the wrist fixed, then

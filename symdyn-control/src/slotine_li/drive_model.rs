@@ -76,7 +76,14 @@ impl PredictionDrive {
 
     /// One period `dt` of the delivered torque `delivered` and its low-pass `filtered` (time constant
     /// `filter_time_constant`) under the held set-point torque `held` (see the module docs).
-    pub(crate) fn advance(&self, dt: f64, filter_time_constant: f64, held: f64, delivered: &mut f64, filtered: &mut f64) {
+    pub(crate) fn advance(
+        &self,
+        dt: f64,
+        filter_time_constant: f64,
+        held: f64,
+        delivered: &mut f64,
+        filtered: &mut f64,
+    ) {
         let (t_a, t) = (self.time_constant, filter_time_constant);
         let ef = (-dt / t).exp();
         let (d0, g0) = (*delivered - held, *filtered - held);
@@ -102,13 +109,7 @@ mod tests {
     use super::*;
 
     fn drive(time_constant: f64) -> PredictionDrive {
-        PredictionDrive {
-            torque_per_ampere: -2.0,
-            dac_step: 0.01,
-            dac_bits: 8,
-            current_limit: 1.0,
-            time_constant,
-        }
+        PredictionDrive { torque_per_ampere: -2.0, dac_step: 0.01, dac_bits: 8, current_limit: 1.0, time_constant }
     }
 
     #[test]

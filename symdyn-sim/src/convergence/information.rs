@@ -117,7 +117,8 @@ impl<const N: usize, const B: usize> InformationObserver<N, B> {
             let e = solve(&self.information, d);
             std::array::from_fn(|i| e[i])
         };
-        let covariance = self.information.clone().try_inverse().unwrap_or_else(|| DMatrix::from_element(B, B, f64::NAN));
+        let covariance =
+            self.information.clone().try_inverse().unwrap_or_else(|| DMatrix::from_element(B, B, f64::NAN));
         let mean_square = if self.weight_sum > 0.0 { self.residual_energy / self.weight_sum } else { 0.0 };
         let correlation = if dt > 0.0 { (2.0 * filter_time_constant / dt).max(1.0) } else { 1.0 };
         Information {

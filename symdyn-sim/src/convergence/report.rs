@@ -137,11 +137,7 @@ impl JsonReport {
     /// The object of a payload identification: the load's standard parameters as the rows, the run's tracking and
     /// saturation.
     pub fn of_payload<const N: usize>(report: &PayloadReport<N>) -> Self {
-        let rows = report
-            .load
-            .iter()
-            .map(|l| JsonRow::plain(l.name.clone(), l.real, l.estimated))
-            .collect();
+        let rows = report.load.iter().map(|l| JsonRow::plain(l.name.clone(), l.real, l.estimated)).collect();
         Self::with_rows(&report.run, rows)
     }
 }
