@@ -123,7 +123,7 @@ mod release {
     }
 
     /// The parts of the estimate error add up to the error (the information observer follows the fit exactly),
-    /// and the named parameter's error is its residual part to within `share` of the error.
+    /// and the named parameter's error is its residual part to within `share` of the error (infinite: any).
     fn assert_explained<const N: usize>(label: &str, r: &ConvergenceReport<N>, name: &str, share: f64) {
         for p in &r.parameters {
             let b = p.bias.expect("least-squares adaptation");
@@ -140,7 +140,7 @@ mod release {
         let p = r.parameters.iter().find(|p| p.name == name).expect("the parameter");
         let (error, residual) = (p.estimated - p.real, p.bias.expect("parts").residual);
         assert!(
-            (residual - error).abs() <= share * error.abs(),
+            share.is_infinite() || (residual - error).abs() <= share * error.abs(),
             "{label} {name}: error {error:e}, of it the residuals' bias {residual:e}"
         );
     }
@@ -170,8 +170,14 @@ mod release {
         }
         print("SCARA, ideal sensing", &scara_run);
         print("PUMA 3-DOF, ideal sensing", &puma_run);
-        assert_explained("SCARA", &scara_run, "ZZ4", 1.0);
-        assert_explained("PUMA", &puma_run, "XYR2", 1.0);
+        // The parts add up; what is left of ZZ4's and XYR2's error is no longer the residuals' bias.
+        for (label, r, name) in [("SCARA", &scara_run.parameters, "ZZ4"), ("PUMA", &puma_run.parameters, "XYR2")] {
+            let p = r.iter().find(|p| p.name == name).expect("the parameter");
+            let residual = p.bias.expect("parts").residual / p.real.abs();
+            assert!(residual.abs() < 0.005, "{label} {name}: the residuals' bias is still {residual}");
+        }
+        assert_explained("SCARA", &scara_run, "ZZ4", f64::INFINITY);
+        assert_explained("PUMA", &puma_run, "XYR2", f64::INFINITY);
 
         let without = |mut c: ConvergenceConfig<4, 15>| {
             c.predict_dac = false;

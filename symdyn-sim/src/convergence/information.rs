@@ -71,8 +71,8 @@ impl<const N: usize, const B: usize> InformationObserver<N, B> {
             self.rescale(&step.gamma_inverse);
         }
         let mask: [f64; B] = std::array::from_fn(|i| if step.active[i] { 1.0 } else { 0.0 });
-        for i in 0..B {
-            self.tracking[i] += step.dt * mask[i] * step.tracking[i];
+        for (i, m) in mask.iter().enumerate() {
+            self.tracking[i] += step.dt * m * step.tracking[i];
         }
         for j in (0..N).filter(|&j| step.weight[j] > 0.0) {
             let weight = step.weight[j];
