@@ -117,10 +117,12 @@ mod tests {
         let d = drive(0.0);
         // −2 N m/A: 0.1234 N m asks −0.0617 A, code −6 (−0.06 A), 0.12 N m.
         assert!((d.set_point_torque(0.1234) - 0.12).abs() < 1e-12, "{}", d.set_point_torque(0.1234));
-        // Beyond the current limit (1 A = 2 N m) and beyond the codes (127 × 0.01 A = 1.27 A).
+        // Beyond the current limit (1 A = 2 N m), and beyond the codes: −5 N m asks 2.5 A, code 127 (1.27 A),
+        // −2.54 N m; 5 N m asks −2.5 A, code −128 (−1.28 A), 2.56 N m.
         assert_eq!(d.set_point_torque(5.0), -2.0 * -1.0);
         let wide = PredictionDrive { current_limit: 10.0, ..d };
-        assert!((wide.set_point_torque(-5.0) - 2.0 * 1.27).abs() < 1e-12, "{}", wide.set_point_torque(-5.0));
+        assert!((wide.set_point_torque(-5.0) + 2.54).abs() < 1e-12, "{}", wide.set_point_torque(-5.0));
+        assert!((wide.set_point_torque(5.0) - 2.56).abs() < 1e-12, "{}", wide.set_point_torque(5.0));
         assert!(drive(0.0).first_bad_setting().is_none());
         assert_eq!(PredictionDrive { dac_bits: 0, ..d }.first_bad_setting().map(|b| b.0), Some("dac_bits"));
     }
