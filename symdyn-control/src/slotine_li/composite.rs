@@ -22,7 +22,8 @@
 //!
 //! holds exactly in continuous time, for any `T` and any motion: no acceleration, no approximation of a filtered
 //! nonlinear function by the function of filtered arguments. At the sampling instants `τ` is the controller's own
-//! held output (the zero-order hold makes its filter exact), and `W₁`, `W₂` are sampled and filtered as
+//! held output (the zero-order hold makes its filter exact) or, with [`super::SlotineLi::with_prediction_drives`],
+//! the torque the drives deliver for it (the D/A code through the current loop's lag, [`super::drive_model`]), and `W₁`, `W₂` are sampled and filtered as
 //! piecewise-linear signals (first-order hold, an error of order `dt²` times their curvature).
 //!
 //! # Sticking joints
