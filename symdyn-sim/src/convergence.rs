@@ -164,8 +164,9 @@
 //! +11.4 %; with the lag alone XYR2's falls to −2.3 %, ZZ4's stays at +35 %; with both ZZ4 +0.004 %, XYR2
 //! +0.003 %. Every base parameter then ends within 2.4 % of the truth by its plain relative error (60 s,
 //! ideal sensing): the SCARA worst ZZ4 −2.40 % (what remains is the prior, −2.39 %: ZZ4's information is small
-//! beside `Γ`; −0.83 % after 180 s), worst judged 0.31 % (ZZR2, before 1.76 %); the PUMA worst XZR3 1.59 %,
-//! XYR2 +0.09 %, worst judged 0.072 % (before 0.67 %). What is left of the residuals after the fix hardly depends on
+//! beside `Γ`; −0.83 % after 180 s), worst judged 0.31 % (ZZR2, before 1.76 %); the PUMA worst XZR3 1.59 %
+//! (its prior part 1.60 %: XZR3, XYR2, YZ2, YZR3 make the information matrix's weakest direction; 0.54 % after
+//! 180 s), XYR2 +0.09 %, worst judged 0.072 % (before 0.67 %). What is left of the residuals after the fix hardly depends on
 //! the plant's sources any more (ZZ4 within ±0.005 %, XYR2 within ±0.4 % for every switch above).
 
 pub mod information;
