@@ -126,8 +126,10 @@ fn range_cases() -> Vec<Case> {
             .args(&["converge", "puma560_3dof", "--velocity-cutoff", "0.1", "--duration", "0.2"])
             .fails(&["--velocity-cutoff", "0.1", "fastest harmonic"])
             .within(10),
+        // With the exact velocity the prediction's drive model (the torque the drives deliver, clamped to their
+        // limits) keeps even 1000× estimates from diverging in a second; the encoder's filtered velocity does not.
         Case::new("converge: estimates a thousand times too large diverge, named")
-            .args(&scara(&["--scale", "1000", "--duration", "1"]))
+            .args(&scara(&["--scale", "1000", "--duration", "1", "--velocity-cutoff", "20"]))
             .fails(&["the convergence run of `scara` failed", "diverged at t = ", "of q3", "divergence bounds"])
             .within(60),
     ]
