@@ -71,7 +71,8 @@
 //! | `κ` = 10⁴ | 0.046 | 0.037 |
 //! | + back-emf feed-forward in the drives | 0.020 | 0.015 |
 //! | + hold lead ½ | 0.018 | 0.014 |
-//! | + Coulomb deadband of the prediction, smoothing 0.005 rad/s of the law (the defaults) | 0.018 | 0.0075 |
+//! | + Coulomb deadband of the prediction, smoothing 0.005 rad/s of the law | 0.018 | 0.0075 |
+//! | + the drives' torque in the prediction: the D/A code, the current loop's lag (the defaults) | 0.0031 | 0.00072 |
 //!
 //! The paper's law on the paper's kind of motion (the cycle, 300 s) ends with the SCARA's significant parameters up
 //! to 19 % off (FV3, IA3, MXR2; the paper's Table 1: accuracy down to 31 %, P4) and the PUMA's Coulomb terms
@@ -97,6 +98,12 @@
 //!   ([`CompositeAdaptation::coulomb_deadband`], 0.01 rad/s), where the model's `F_C sign(q̇)` is not the plant's
 //!   friction; the law uses `tanh(q̇_r / 0.005)` instead of `sign(q̇_r)` ([`SlotineLi::with_coulomb_smoothing`]),
 //!   which keeps a 5× Coulomb estimate from chattering at slow speed.
+//! - **The drives' torque in the prediction** ([`SlotineLi::with_prediction_drives`],
+//!   [`ConvergenceConfig::predict_dac`], [`ConvergenceConfig::predict_current_lag`]): the torque of the prediction
+//!   is what the drive is asked for and delivers, not the command — the D/A code the controller sends (clamped to
+//!   the current limit), through the current loop's lag `1/ω_c`, both from the drive description. Without it the
+//!   small parameters end far off by their plain relative error though their judged errors are small: see "The
+//!   small parameters" below.
 //! - **Gains** from the nominal model, what a designer knows before identification: `K_D,j = 0.2 H̄_jj / T_s`,
 //!   `Λ = min(0.1/T_s, 30/s)`, `K_P = 0`, `Γ⁻¹` balanced at 3/s ([`balanced_gamma_inverse`]; with the
 //!   least-squares gain it is the initial gain and the scale of the gain bound).
@@ -123,17 +130,21 @@
 //!
 //! | sensing | SCARA (5 ms) | PUMA 3-DOF (1 ms) |
 //! |---|---|---|
-//! | ideal tachometer | 1.76 % (MXR2) | 0.75 % |
+//! | ideal tachometer, prediction with the commanded torque | 1.76 % (MXR2) | 0.75 % |
 //! | ideal, velocity = encoder difference through a 100 Hz low-pass (the law and the prediction) | 11.0 % (IA2) | 36.6 % (XYR2) |
-//! | encoder only (the default) | 0.65 % (IA3) | 0.47 % (XZR3) |
-//! | encoder only, white position noise of one count | 0.78 % (IA3) | 0.96 % (XYR2) |
-//! | encoder only, three counts of noise | 2.44 % (ZZR2) | 6.46 % (XZR3), 13 saturated samples |
+//! | encoder only, prediction with the commanded torque | 0.65 % (IA3) | 0.47 % (XZR3) |
+//! | ideal tachometer (prediction with the torque the drives deliver, the default) | 0.31 % (ZZR2) | 0.07 % (XYR3) |
+//! | encoder only (the default) | 0.27 % (MX4) | 0.39 % (XYR2) |
+//! | encoder only, white position noise of one count | 0.45 % (ZZR2) | 0.58 % (MXR3) |
+//! | encoder only, three counts of noise | 2.06 % (ZZR2) | 5.74 % (XZR3), 9 saturated samples |
 //!
-//! The tracking over the last tenth of the run is the ideal tachometer's (SCARA 3·10⁻⁵ … 5·10⁻⁵ rad, PUMA 1·10⁻⁵ …
-//! 3·10⁻⁵ rad; up to 7·10⁻⁵ with a count of noise); without the acceleration term the causal line's lag doubles
-//! to quintuples it. The 6-DOF PUMA by the multistep procedure ([`run_multistep`], 60 s each step): worst judged
-//! error 0.51 % (arm) and 2.93 % (ZZR4, whole robot), no saturated sample (ideal: 0.65 % and 2.11 %); the payload
-//! procedure (2 kg on link 6): mass 1.99971 kg, worst tuned parameter 0.93 % (ideal 0.98 %).
+//! By plain relative error the encoder-only runs end within 1.1 % (SCARA, ZZ4) and 8.6 % (PUMA, XYR2, 0.05 % of
+//! joint 2's torque); the ideal ones within 2.4 % and 1.6 % (see "The small parameters" below). The tracking over
+//! the last tenth of the run is the ideal tachometer's (SCARA 3·10⁻⁵ … 5·10⁻⁵ rad, PUMA 1·10⁻⁵ … 3·10⁻⁵ rad; up to
+//! 7·10⁻⁵ with a count of noise); without the acceleration term the causal line's lag doubles to quintuples it.
+//! The 6-DOF PUMA by the multistep procedure ([`run_multistep`], 60 s each step): worst judged error 0.37 % (arm)
+//! and 2.00 % (MYR5, whole robot), no saturated sample (ideal: 0.07 % and 1.23 %); the payload procedure (2 kg on
+//! link 6): mass 1.99953 kg, worst tuned parameter 0.11 % (ideal: 1.99999 kg, 0.06 %).
 //!
 //! Why the split works: a velocity estimate late by `δ` makes the prediction's `H q̇` look like `H (q̇ − δ q̈)`, an
 //! error proportional to the acceleration that the least-squares fit takes for inertia (the filtered difference's
@@ -160,7 +171,46 @@
 //! so `judged_i ≤ 5 %` means: within 5 % of the true value where the parameter carries at least 1 % of some
 //! joint's torque, and otherwise an error that carries no more torque than a 5 % error of such a parameter would
 //! (0.05 % of the joint's RMS torque). A parameter that acts on no joint has share 0 and is judged 0.
+//!
+//! # The small parameters: what biased them, and the drive model of the prediction
+//!
+//! With the prediction's torque the plain command, the judged errors were small (worst 1.8 % SCARA, 0.67 % PUMA)
+//! but two parameters ended far off by their plain relative error: the SCARA's ZZ4 (0.004 kg m², 0.05 % of joint
+//! 4's torque) +28.6 %, the PUMA's XYR2 (−0.0071 kg m², 0.05 % of joint 2's) +10.6 %; 180 s instead of 60 left
+//! them at +25.5 % and +13.7 %. The information along the run ([`information`]) tells why. The least-squares fit's
+//! error is exactly `I⁻¹ (d_prior + d_residual + d_tracking)` (the tests check that the parts add up to the error, to
+//! 10⁻⁶ of the initial one); for ZZ4 the residuals' bias was +31.0 % (prior −2.4 %, tracking −0.01 %),
+//! for XYR2 +10.56 % (prior +0.08 %). Switching the plant's sources off one at a time (60 s, residual part of the
+//! error):
+//!
+//! | plant | SCARA ZZ4 | PUMA XYR2 |
+//! |---|---|---|
+//! | drives, 12-bit D/A, 4096-count encoders, smoothed Coulomb | +31.0 % | +10.6 % |
+//! | ideal D/A (31 bits) | +0.04 % | +11.4 % |
+//! | exact positions (no encoder counts) | +49.9 % | −5.7 % |
+//! | exact `sign(q̇)` Coulomb friction (the SCARA has none) | +31.0 % | +10.1 % |
+//! | ideal D/A, exact positions, exact Coulomb | +0.04 % | +11.6 % |
+//! | ideal actuators (no drives) | −0.005 % | −0.38 % |
+//! | the SCARA at `T_s` = 1 ms | −6.5 % | |
+//!
+//! So the SCARA's ZZ4 was biased by the D/A quantization: a 12-bit converter over 1.25 × the current limit steps by 0.06 % of the
+//! drive's peak torque, itself 7.5 × the true peak torque (drives sized for 5× estimates), and its error, a deterministic function of the
+//! command, correlates with the regressor; the encoder counts and the sampling period only change its pattern
+//! (the standard error at the residuals' level, 4.5 %, shows how weakly the data determine ZZ4 against such
+//! residuals: it is seen almost only in the rows of joints 1 and 2, beside their inertias, and its direction with
+//! MX4, MY4, ZZR2 is the information matrix's second weakest). The PUMA's XYR2 was biased by the current loops'
+//! lag (`1/ω_c` ≈ 0.16 ms): the converter, the encoders and the friction together moved it by less than 1 point,
+//! the drives' dynamics by 12. Both are what the controller knows from the drive description, so the prediction
+//! now uses them (the defaults): with the D/A code alone ZZ4's residual bias falls to +0.05 %, XYR2's stays at
+//! +11.4 %; with the lag alone XYR2's falls to −2.3 %, ZZ4's stays at +35 %; with both ZZ4 +0.004 %, XYR2
+//! +0.003 %. Every base parameter then ends within 2.4 % of the truth by its plain relative error (60 s,
+//! ideal sensing): the SCARA worst ZZ4 −2.40 % (what remains is the prior, −2.39 %: ZZ4's information is small
+//! beside `Γ`; −0.83 % after 180 s), worst judged 0.31 % (ZZR2, before 1.76 %); the PUMA worst XZR3 1.59 %
+//! (its prior part 1.60 %: XZR3, XYR2, YZ2, YZR3 make the information matrix's weakest direction; 0.54 % after
+//! 180 s), XYR2 +0.09 %, worst judged 0.072 % (before 0.67 %). What is left of the residuals after the fix hardly depends on
+//! the plant's sources any more (ZZ4 within ±0.005 %, XYR2 within ±0.4 % for every switch above).
 
+pub mod information;
 mod linear;
 pub mod multistep;
 pub mod payload;
@@ -173,16 +223,17 @@ use symdyn_control::estimation::EncoderEstimation;
 use symdyn_control::motion::{FourierTrajectory, JointLimits, Limit, MotionCycle, Profile, TrajectoryError};
 use symdyn_control::strategy::influences_from_model;
 use symdyn_control::{
-    CompositeAdaptation, ControlError, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy, StrategyError,
-    Trajectory, balanced_gamma_inverse,
+    CompositeAdaptation, ControlError, PredictionDrive, Reference, RobotModel, SlotineLi, SlotineLiGains, Strategy,
+    StrategyError, Trajectory, balanced_gamma_inverse,
 };
 
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
 use crate::simulation::{
-    Actuation, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, PositionNoise, RunBudget, RunSize, RunTooLarge, SimError,
-    Simulation, VelocityMeasurement,
+    Actuation, CoulombFriction, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, PositionNoise, RunBudget, RunSize, RunTooLarge,
+    SimError, Simulation, VelocityMeasurement,
 };
+use information::{InformationObserver, Observed};
 
 /// What the controller measures.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -303,6 +354,19 @@ pub struct ConvergenceConfig<const N: usize, const B: usize> {
     pub back_emf_feedforward: bool,
     /// Drive the joints with the commanded torques directly (no motors, converters or encoders) instead.
     pub ideal_actuators: bool,
+    /// The drives' D/A resolution (bits, 1…31); `None`: the sized drives' (12). 31 bits is an ideal converter, for
+    /// telling what quantization costs.
+    pub dac_bits: Option<u32>,
+    /// Encoders on the drives (`false`: exact positions, for telling what the counts cost).
+    pub encoders: bool,
+    /// The plant's Coulomb friction (the simulator's default: smoothed at 1 mrad/s).
+    pub coulomb_friction: CoulombFriction,
+    /// The composite prediction uses the torque of the D/A code the controller sends (clamped to the current
+    /// limit) instead of the command ([`SlotineLi::with_prediction_drives`]); with drives only.
+    pub predict_dac: bool,
+    /// The composite prediction passes that torque through the current loop's lag `1/ω_c` of the drive
+    /// description; with drives only.
+    pub predict_current_lag: bool,
     /// What the controller measures: the positions and a velocity sensor, or the encoder count alone.
     pub sensing: Sensing,
     /// With [`Sensing::Ideal`], how the controller's velocity is measured.
@@ -427,6 +491,33 @@ pub struct ParameterRow {
     /// The judged error (see the module docs): `|estimated − real| / |real|` for a parameter that carries at least
     /// [`SIGNIFICANT_TORQUE_SHARE`] of some joint's torque, else `error_torque_share / SIGNIFICANT_TORQUE_SHARE`.
     pub judged_error: f64,
+    /// The magnitude the judged error is relative to, `judged_error = |estimated − real| / judged_scale`: `|real|`
+    /// where the parameter is significant, else the value that would carry [`SIGNIFICANT_TORQUE_SHARE`]; infinite
+    /// for a parameter that acts on no joint.
+    pub judged_scale: f64,
+    /// The parts of the estimate error from the fit's information along the run (see [`information`]); `None`
+    /// without a least-squares composite adaptation.
+    pub bias: Option<BiasParts>,
+}
+
+/// A parameter's estimate error split by the information along the run ([`information::Information`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BiasParts {
+    /// What is left of the initial error.
+    pub prior: f64,
+    /// The bias the prediction rows' residuals at the true parameters leave (the predicted bias).
+    pub residual: f64,
+    /// The tracking term's pull.
+    pub tracking: f64,
+    /// The standard error at the residuals' level.
+    pub standard_error: f64,
+}
+
+impl BiasParts {
+    /// The predicted estimate error, `prior + residual + tracking`.
+    pub fn predicted_error(&self) -> f64 {
+        self.prior + self.residual + self.tracking
+    }
 }
 
 /// A parameter carrying at least this share of some joint's RMS torque is judged by its relative error; below it,
@@ -456,6 +547,23 @@ pub struct ConvergenceReport<const N: usize> {
     pub peak_torque_use: [f64; N],
     /// Every signal at every sampling instant.
     pub log: Log<N>,
+    /// The weakest eigen-directions of the fit's information matrix in judged units (each parameter relative to
+    /// its [`ParameterRow::judged_scale`], 1 where that is infinite), weakest first; empty without a least-squares
+    /// composite adaptation.
+    pub weakest_directions: Vec<WeakDirection>,
+    /// The weighted RMS residual of the prediction rows at the true parameters (N m or N; 0 without a least-squares
+    /// composite adaptation).
+    pub residual_rms: f64,
+}
+
+/// An eigen-direction of the information matrix (see [`ConvergenceReport::weakest_directions`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeakDirection {
+    /// The information on a unit judged change along the direction (its inverse square root is the direction's
+    /// standard error in judged units when the residuals have unit weighted variance).
+    pub eigenvalue: f64,
+    /// The direction's components, parameter by parameter (unit vector in judged units).
+    pub components: Vec<(&'static str, f64)>,
 }
 
 impl<const N: usize> ConvergenceReport<N> {
@@ -504,6 +612,11 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             drive_margin: 1.0,
             back_emf_feedforward: true,
             ideal_actuators: false,
+            dac_bits: None,
+            encoders: true,
+            coulomb_friction: CoulombFriction::default(),
+            predict_dac: true,
+            predict_current_lag: true,
             sensing: Sensing::Encoder(EncoderSensing::for_period(sample_period)),
             velocity: VelocityMeasurement::Exact,
             true_parameters: None,
@@ -656,6 +769,16 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             && !(v.is_finite() && v > 0.0)
         {
             return bad("coulomb_smoothing", v, positive);
+        }
+        if let Some(bits) = self.dac_bits
+            && !(1..=31).contains(&bits)
+        {
+            return bad("dac_bits", bits as f64, "1…31");
+        }
+        if let CoulombFriction::Smooth { velocity } = self.coulomb_friction
+            && !(velocity.is_finite() && velocity > 0.0)
+        {
+            return bad("coulomb_friction.velocity", velocity, positive);
         }
         for (setting, values) in
             [("true_parameters", &self.true_parameters), ("initial_estimates", &self.initial_estimates)]
@@ -920,6 +1043,13 @@ pub fn parameter_rows<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, con
             } else {
                 error_torque_share / SIGNIFICANT_TORQUE_SHARE
             };
+            let judged_scale = if torque_share >= SIGNIFICANT_TORQUE_SHARE {
+                real.abs()
+            } else if sensitivity > 0.0 {
+                SIGNIFICANT_TORQUE_SHARE / sensitivity
+            } else {
+                f64::INFINITY
+            };
             ParameterRow {
                 name: names[i],
                 real,
@@ -929,6 +1059,8 @@ pub fn parameter_rows<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, con
                 torque_share,
                 error_torque_share,
                 judged_error,
+                judged_scale,
+                bias: None,
             }
         })
         .collect()
@@ -973,6 +1105,14 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     if config.back_emf_feedforward {
         drives.joints = drives.joints.map(|d| d.with_back_emf_feedforward());
     }
+    for d in &mut drives.joints {
+        if let Some(bits) = config.dac_bits {
+            d.dac.bits = bits;
+        }
+        if !config.encoders {
+            d.encoder = None;
+        }
+    }
     let strategy = match &config.strategy {
         Some(s) => s.clone(),
         None => Strategy::default_for(
@@ -989,6 +1129,15 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     }
     if let Some(c) = config.composite {
         controller = controller.with_composite(c)?;
+        if !config.ideal_actuators && (config.predict_dac || config.predict_current_lag) {
+            controller = controller.with_prediction_drives(drives.joints.map(|d| PredictionDrive {
+                torque_per_ampere: d.torque_per_ampere(),
+                dac_step: if config.predict_dac { d.dac.step() } else { 0.0 },
+                dac_bits: d.dac.bits,
+                current_limit: if config.predict_dac { d.current_limit } else { f64::INFINITY },
+                time_constant: if config.predict_current_lag { 1.0 / d.current_loop_bandwidth() } else { 0.0 },
+            }))?;
+        }
     }
     let (velocity, noise) = match config.sensing {
         Sensing::Ideal => (config.velocity, None),
@@ -1013,10 +1162,41 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?
         .with_velocity_measurement(velocity)
         .with_position_noise(noise)
+        .with_coulomb_friction(config.coulomb_friction)
         .with_budget(config.budget);
-    let log = sim.run_with_progress(&mut controller, &trajectory, config.duration, progress)?;
+    let mut observer = InformationObserver::new(truth, initial, controller.gains().gamma_inverse);
+    let mut observed = Observed { controller: &mut controller, observer: &mut observer };
+    let log = sim.run_with_progress(&mut observed, &trajectory, config.duration, progress)?;
     let estimated = log.final_estimates().map(<[f64]>::to_vec).unwrap_or_default();
-    let parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);
+    let mut parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);
+    let least_squares =
+        config.composite.is_some_and(|c| matches!(c.gain, symdyn_control::CompositeGain::LeastSquares(_)));
+    let (mut weakest_directions, mut residual_rms) = (Vec::new(), 0.0);
+    if let (true, Some(c)) = (least_squares, config.composite) {
+        let info = observer.information(c.filter_time_constant, config.sample_period);
+        for (i, row) in parameters.iter_mut().enumerate() {
+            row.bias = Some(BiasParts {
+                prior: info.prior[i],
+                residual: info.residual[i],
+                tracking: info.tracking[i],
+                standard_error: info.standard_error[i],
+            });
+        }
+        let scale: [f64; B] = std::array::from_fn(|i| {
+            let s = parameters[i].judged_scale;
+            if s.is_finite() && s > 0.0 { s } else { 1.0 }
+        });
+        let names = model.base_parameter_names();
+        weakest_directions = info
+            .weakest_directions(&scale, 3)
+            .into_iter()
+            .map(|d| WeakDirection {
+                eigenvalue: d.eigenvalue,
+                components: names.iter().copied().zip(d.vector).collect(),
+            })
+            .collect();
+        residual_rms = info.residual_rms;
+    }
     let drive_peak_torque = drives.joints.map(|d| d.peak_torque());
     let mut peak_torque_use = [0.0_f64; N];
     let mut final_tracking_error = [0.0_f64; N];
@@ -1040,5 +1220,7 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
         drive_peak_torque,
         peak_torque_use,
         log,
+        weakest_directions,
+        residual_rms,
     })
 }

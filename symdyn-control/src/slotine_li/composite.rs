@@ -22,7 +22,8 @@
 //!
 //! holds exactly in continuous time, for any `T` and any motion: no acceleration, no approximation of a filtered
 //! nonlinear function by the function of filtered arguments. At the sampling instants `τ` is the controller's own
-//! held output (the zero-order hold makes its filter exact), and `W₁`, `W₂` are sampled and filtered as
+//! held output (the zero-order hold makes its filter exact) or, with [`super::SlotineLi::with_prediction_drives`],
+//! the torque the drives deliver for it (the D/A code through the current loop's lag, [`super::drive_model`]), and `W₁`, `W₂` are sampled and filtered as
 //! piecewise-linear signals (first-order hold, an error of order `dt²` times their curvature).
 //!
 //! # Sticking joints
@@ -65,6 +66,7 @@
 
 use crate::RobotModel;
 use crate::slotine_li::SlotineLiGains;
+use crate::slotine_li::drive_model::PredictionDrive;
 
 /// The central-difference step `ε` (s) of `Ḣ q̇` along the measured velocity: a displacement of `ε |q̇|`, 3·10⁻⁴
 /// rad at 3 rad/s; the truncation error is of order `ε² |q̇|³` relative, the rounding error `10⁻¹⁶/ε`.
@@ -159,6 +161,29 @@ struct LeastSquaresState<const B: usize> {
     active_seen: [bool; B],
 }
 
+/// What the least-squares update did at the last sampling instant, in the order it did it (for diagnostics that
+/// follow the fit along a run, e.g. its information matrix and the bias of its residuals): the rates `Γ⁻¹` it
+/// scaled `P` to, then the tracking increment `dt · P · tracking`, then one recursive least-squares row per used
+/// joint `j` with weight `weight[j] = dt κ / K_D,j` on `τ_f,j = W_f,j α`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PredictionStep<const N: usize, const B: usize> {
+    /// The sampling period `dt` of the instant (s).
+    pub dt: f64,
+    /// The rates `Γ⁻¹` in force (the strategy may change them; `P` is rescaled when it does).
+    pub gamma_inverse: [f64; B],
+    /// The parameters that adapted (strategy mask and phase).
+    pub active: [bool; B],
+    /// The tracking term `Yᵀ s` (before the mask).
+    pub tracking: [f64; B],
+    /// The filtered regressor rows `W_f`.
+    pub rows: [[f64; B]; N],
+    /// The filtered torque `τ_f`.
+    pub tau_f: [f64; N],
+    /// Per joint: the least-squares weight `dt κ / K_D,j` of its row, 0 where the row was not used (before the
+    /// prediction starts, in the Coulomb deadband, or a row that carries no information on the adapting block).
+    pub weight: [f64; N],
+}
+
 /// The filters and the gain state of the composite adaptation.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct CompositeState<const N: usize, const B: usize> {
@@ -178,6 +203,13 @@ pub(crate) struct CompositeState<const N: usize, const B: usize> {
     coulomb: [bool; N],
     moving_for: [f64; N],
     least_squares: Option<LeastSquaresState<B>>,
+    /// The least-squares update of the last instant (`None` before the first and for the gradient form).
+    last_step: Option<PredictionStep<N, B>>,
+    /// The drives as the controller knows them: the torque of the prediction is the D/A code's, through the
+    /// current loop's lag ([`super::drive_model`]); `None`: the command itself.
+    drives: Option<[PredictionDrive; N]>,
+    /// The delivered torque of the drive model.
+    delivered: [f64; N],
 }
 
 impl<const N: usize, const B: usize> CompositeState<N, B> {
@@ -205,12 +237,25 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             coulomb: std::array::from_fn(|j| names.iter().any(|n| *n == format!("FC{}", j + 1))),
             moving_for: [0.0; N],
             least_squares,
+            last_step: None,
+            drives: None,
+            delivered: [0.0; N],
         }
+    }
+
+    /// Predicts with the torque that `drives` deliver for the commands (see [`super::drive_model`]).
+    pub(crate) fn set_drives(&mut self, drives: [PredictionDrive; N]) {
+        self.drives = Some(drives);
     }
 
     /// The least-squares gain `P` (row-major), `None` for the gradient form.
     pub(crate) fn gain_matrix(&self) -> Option<&[[f64; B]; B]> {
         self.least_squares.as_ref().map(|ls| &ls.p)
+    }
+
+    /// The least-squares update of the last instant, `None` before the first and for the gradient form.
+    pub(crate) fn last_step(&self) -> Option<&PredictionStep<N, B>> {
+        self.last_step.as_ref()
     }
 
     /// One sampling instant: filters the regressor at `sample`, then updates `estimates` of the `active` parameters
@@ -239,6 +284,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             self.w1_f = w1;
             self.w2_f = [[0.0; B]; N];
             self.tau_f = [0.0; N];
+            self.delivered = [0.0; N];
             false
         } else {
             // First-order low-pass over one period: zero-order hold for the held torque, first-order hold for
@@ -251,7 +297,13 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                     self.w1_f[j][i] = a * self.w1_f[j][i] + (1.0 - a) * p1 + ramp * (w1[j][i] - p1);
                     self.w2_f[j][i] = a * self.w2_f[j][i] + (1.0 - a) * p2 + ramp * (w2[j][i] - p2);
                 }
-                self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * sample.held[j];
+                match &self.drives {
+                    None => self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * sample.held[j],
+                    Some(d) => {
+                        let held = d[j].set_point_torque(sample.held[j]);
+                        d[j].advance(dt, t_f, held, &mut self.delivered[j], &mut self.tau_f[j]);
+                    }
+                }
             }
             self.elapsed += dt;
             self.elapsed >= self.settings.start_after && self.settings.weight > 0.0
@@ -308,7 +360,17 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                     unreachable!("a least-squares state belongs to the least-squares gain")
                 };
                 let rows = Rows { w: &w, tau_f: &self.tau_f, used: &use_row };
-                ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
+                let weight =
+                    ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
+                self.last_step = Some(PredictionStep {
+                    dt,
+                    gamma_inverse: gains.gamma_inverse,
+                    active: *active,
+                    tracking: *tracking,
+                    rows: w,
+                    tau_f: self.tau_f,
+                    weight,
+                });
             }
         }
     }
@@ -350,7 +412,18 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                 };
                 let none = [false; N];
                 let rows = Rows { w: &[[0.0; B]; N], tau_f: &[0.0; N], used: &none };
-                ls.step(&settings, gains, dt, self.settings.weight, &rows, false, estimates, tracking, active);
+                let weight =
+                    ls.step(&settings, gains, dt, self.settings.weight, &rows, false, estimates, tracking, active);
+                // Recorded like any instant: the tracking increment, no prediction row.
+                self.last_step = Some(PredictionStep {
+                    dt,
+                    gamma_inverse: gains.gamma_inverse,
+                    active: *active,
+                    tracking: *tracking,
+                    rows: [[0.0; B]; N],
+                    tau_f: [0.0; N],
+                    weight,
+                });
             }
         }
     }
@@ -376,7 +449,8 @@ impl<const B: usize> LeastSquaresState<B> {
         estimates: &mut [f64; B],
         tracking: &[f64; B],
         active: &[bool; B],
-    ) {
+    ) -> [f64; N] {
+        let mut weights = [0.0; N];
         // Rates changed by the strategy: rescale P (congruence keeps it positive definite).
         if self.gamma_seen != gains.gamma_inverse {
             let f: [f64; B] = std::array::from_fn(|i| (gains.gamma_inverse[i] / self.gamma_seen[i]).sqrt());
@@ -411,7 +485,7 @@ impl<const B: usize> LeastSquaresState<B> {
             estimates[i] += mask[i] * dt * increment;
         }
         if !predicting {
-            return;
+            return weights;
         }
         // Recursive least squares, one joint row at a time.
         let mut v = [0.0; B];
@@ -427,6 +501,7 @@ impl<const B: usize> LeastSquaresState<B> {
                 continue;
             }
             let predicted: f64 = rows.w[j].iter().zip(estimates.iter()).map(|(a, b)| a * b).sum();
+            weights[j] = r;
             let gain = r / (1.0 + r * quadratic);
             let error = rows.tau_f[j] - predicted;
             for i in 0..B {
@@ -453,6 +528,7 @@ impl<const B: usize> LeastSquaresState<B> {
                 }
             }
         }
+        weights
     }
 }
 
