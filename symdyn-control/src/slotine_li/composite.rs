@@ -273,7 +273,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
         active: &[bool; B],
     ) {
         let Some(sample) = sample else {
-            self.tracking_only(gains, dt, estimates, tracking, active);
+            self.adapt(gains, dt, &[[0.0; B]; N], [0.0; N], &[false; N], false, estimates, tracking, active);
             return;
         };
         let (w1, w2) = regressor_parts(model, &sample.q, &sample.qd);
@@ -326,13 +326,33 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
         }
         let w: [[f64; B]; N] =
             std::array::from_fn(|j| std::array::from_fn(|i| (w1[j][i] - self.w1_f[j][i]) / t_f + self.w2_f[j][i]));
+        let tau_f = self.tau_f;
+        self.adapt(gains, dt, &w, tau_f, &use_row, predicting, estimates, tracking, active);
+    }
+
+    /// The update of one instant from the filtered rows `w` and torques `tau_f` (rows `used`; `predicting`: the
+    /// prediction term is on), through the gain in force, and its record (`last_step`). An
+    /// instant without a prediction sample passes no rows: the tracking term alone.
+    #[allow(clippy::too_many_arguments)] // one instant of the law: every input is a different signal
+    fn adapt(
+        &mut self,
+        gains: &SlotineLiGains<N, B>,
+        dt: f64,
+        w: &[[f64; B]; N],
+        tau_f: [f64; N],
+        use_row: &[bool; N],
+        predicting: bool,
+        estimates: &mut [f64; B],
+        tracking: &[f64; B],
+        active: &[bool; B],
+    ) {
         match self.least_squares.as_mut() {
             None => {
                 let mut gradient = *tracking;
                 if predicting {
                     let kappa = self.settings.weight;
                     let mut norm = 0.0;
-                    for row in w.iter().zip(&use_row).filter(|(_, u)| **u).map(|(r, _)| r) {
+                    for row in w.iter().zip(use_row).filter(|(_, u)| **u).map(|(r, _)| r) {
                         for (wji, g) in row.iter().zip(&gains.gamma_inverse) {
                             norm += g * wji * wji;
                         }
@@ -343,7 +363,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                             continue;
                         }
                         let predicted: f64 = row.iter().zip(estimates.iter()).map(|(a, b)| a * b).sum();
-                        let error = scale * (self.tau_f[j] - predicted);
+                        let error = scale * (tau_f[j] - predicted);
                         for (g, wji) in gradient.iter_mut().zip(row) {
                             *g += wji * error;
                         }
@@ -359,7 +379,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                 let CompositeGain::LeastSquares(settings) = self.settings.gain else {
                     unreachable!("a least-squares state belongs to the least-squares gain")
                 };
-                let rows = Rows { w: &w, tau_f: &self.tau_f, used: &use_row };
+                let rows = Rows { w, tau_f: &tau_f, used: use_row };
                 let weight =
                     ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
                 self.last_step = Some(PredictionStep {
@@ -367,8 +387,8 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                     gamma_inverse: gains.gamma_inverse,
                     active: *active,
                     tracking: *tracking,
-                    rows: w,
-                    tau_f: self.tau_f,
+                    rows: *w,
+                    tau_f,
                     weight,
                 });
             }
@@ -386,47 +406,6 @@ pub(crate) struct PredictionSample<const N: usize> {
     pub(crate) qd: [f64; N],
     /// The torque held over the interval before the instant.
     pub(crate) held: [f64; N],
-}
-
-impl<const N: usize, const B: usize> CompositeState<N, B> {
-    /// The tracking term alone, through the gain in force.
-    fn tracking_only(
-        &mut self,
-        gains: &SlotineLiGains<N, B>,
-        dt: f64,
-        estimates: &mut [f64; B],
-        tracking: &[f64; B],
-        active: &[bool; B],
-    ) {
-        match self.least_squares.as_mut() {
-            None => {
-                for i in 0..B {
-                    if active[i] {
-                        estimates[i] += dt * gains.gamma_inverse[i] * tracking[i];
-                    }
-                }
-            }
-            Some(ls) => {
-                let CompositeGain::LeastSquares(settings) = self.settings.gain else {
-                    unreachable!("a least-squares state belongs to the least-squares gain")
-                };
-                let none = [false; N];
-                let rows = Rows { w: &[[0.0; B]; N], tau_f: &[0.0; N], used: &none };
-                let weight =
-                    ls.step(&settings, gains, dt, self.settings.weight, &rows, false, estimates, tracking, active);
-                // Recorded like any instant: the tracking increment, no prediction row.
-                self.last_step = Some(PredictionStep {
-                    dt,
-                    gamma_inverse: gains.gamma_inverse,
-                    active: *active,
-                    tracking: *tracking,
-                    rows: [[0.0; B]; N],
-                    tau_f: [0.0; N],
-                    weight,
-                });
-            }
-        }
-    }
 }
 
 /// The filtered prediction rows of one instant.
