@@ -105,6 +105,11 @@ pub struct ConvergeArgs {
     /// (`1count`, `0.5counts`).
     #[arg(long, value_name = "RAD|Ncounts", value_parser = noise_level, allow_hyphen_values = true)]
     pub position_noise: Option<NoiseLevel>,
+    /// With --sensing encoder: the drives report their motor currents with white Gaussian noise of A amperes, and
+    /// the prediction error uses the measured currents instead of the D/A codes the controller sends (0: measured
+    /// without noise).
+    #[arg(long, value_name = "A", value_parser = non_negative, allow_hyphen_values = true)]
+    pub current_noise: Option<f64>,
     /// With --sensing ideal: the controller's velocity from the difference of successive encoder positions through a
     /// first-order low-pass at HZ instead of the exact velocity.
     #[arg(long, value_name = "HZ", value_parser = positive, allow_hyphen_values = true)]
@@ -155,6 +160,15 @@ const MULTISTEP_ROBOT: &str = "puma560";
 /// wrist into link 3.
 const MULTISTEP_WRIST: [f64; 3] = [0.0; 3];
 
+/// A number ≥ 0.
+fn non_negative(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a non-negative number, got {v}")),
+        Err(_) => Err(format!("`{text}` is not a number")),
+    }
+}
+
 /// A number > 0.
 fn positive(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
@@ -203,6 +217,7 @@ fn explain(e: ConvergenceError, run: Option<&str>) -> anyhow::Error {
             "duration" => Some("--duration"),
             "velocity.cutoff" => Some("--velocity-cutoff"),
             "sensing.position_noise" => Some("--position-noise"),
+            "sensing.current_noise" => Some("--current-noise"),
             s if s.starts_with("sensing.") => Some(SENSING_OPTIONS),
             _ => None,
         },
@@ -386,6 +401,7 @@ fn measurement<const N: usize, const B: usize>(args: &ConvergeArgs, config: &mut
             if let Some(level) = args.position_noise {
                 e.position_noise = level;
             }
+            e.current_noise = args.current_noise;
             config.sensing = Sensing::Encoder(e);
         }
     }
@@ -396,6 +412,9 @@ fn check_sensing(args: &ConvergeArgs) -> Result<()> {
     match args.sensing {
         SensingArg::Ideal if args.position_noise.is_some() => {
             bail!("--position-noise needs --sensing encoder (with ideal sensing the positions are the encoder's)")
+        }
+        SensingArg::Ideal if args.current_noise.is_some() => {
+            bail!("--current-noise needs --sensing encoder (with ideal sensing the prediction uses the D/A codes)")
         }
         SensingArg::Encoder if args.velocity_cutoff.is_some() => bail!(
             "--velocity-cutoff filters the velocity sensor of --sensing ideal; with --sensing encoder (the default) \

@@ -108,15 +108,25 @@ fn what_the_controller_senses_is_a_choice_and_it_changes_the_run() {
     let (ideal, ideal_sensing) = run(&["--sensing", "ideal"]);
     let (filtered, filtered_sensing) = run(&["--sensing", "ideal", "--velocity-cutoff", "100"]);
     let (noisy, noisy_sensing) = run(&["--position-noise", "1count"]);
+    let (currents, currents_sensing) = run(&["--current-noise", "0.05"]);
     assert_eq!(
-        [&default_sensing, &encoder_sensing, &ideal_sensing, &filtered_sensing, &noisy_sensing],
-        ["encoder", "encoder", "ideal", "ideal", "encoder"]
+        [&default_sensing, &encoder_sensing, &ideal_sensing, &filtered_sensing, &noisy_sensing, &currents_sensing],
+        ["encoder", "encoder", "ideal", "ideal", "encoder", "encoder"]
     );
     // Encoder sensing is the default; each other choice changes what the controller sees, so the estimates.
     assert_eq!(default, encoder);
     for (name, other) in [("ideal", &ideal), ("filtered", &filtered), ("noisy", &noisy)] {
         assert!(encoder.iter().zip(other).any(|(a, b)| a["estimated"] != b["estimated"]), "{name}: {other:?}");
     }
+    // The measured currents enter the prediction only, which starts after 0.25 s here: the same until then.
+    assert_eq!(encoder, currents);
+    let longer = |extra: &[&str]| {
+        let mut args = vec!["converge", "scara", "--duration", "0.6", "--json"];
+        args.extend_from_slice(extra);
+        documented_object(&symdyn(&args), "scara", 4, 0.6, true)
+    };
+    let (commanded, measured) = (longer(&[]), longer(&["--current-noise", "0.05"]));
+    assert!(commanded.iter().zip(&measured).any(|(a, b)| a["estimated"] != b["estimated"]), "{measured:?}");
     assert!(ideal.iter().zip(&filtered).any(|(a, b)| a["estimated"] != b["estimated"]));
     // Options that do not go together, and values that are none, are refused naming the option.
     for (args, option, code) in [
@@ -126,6 +136,8 @@ fn what_the_controller_senses_is_a_choice_and_it_changes_the_run() {
         (&["--position-noise", "-1"][..], "--position-noise", 2),
         (&["--position-noise", "2 bits"][..], "--position-noise", 2),
         (&["--sensing", "tachometer"][..], "--sensing", 2),
+        (&["--sensing", "ideal", "--current-noise", "0.01"][..], "--current-noise", 1),
+        (&["--current-noise", "-0.1"][..], "--current-noise", 2),
     ] {
         let mut all = vec!["converge", "scara", "--duration", "0.3"];
         all.extend_from_slice(args);

@@ -26,7 +26,7 @@ fn bench_robot<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(c: &
         qdd: std::array::from_fn(|i| -0.4 + 0.15 * i as f64),
         phase: Phase::Acceleration,
     };
-    let measured = Measurement { q: reference.q.map(|x| x + 1e-3), qd: reference.qd.map(|x| x - 2e-3) };
+    let measured = Measurement { q: reference.q.map(|x| x + 1e-3), qd: reference.qd.map(|x| x - 2e-3), current: None };
     let dt = 1e-3;
     let mut controller =
         SlotineLi::new(model.clone(), gains, initial).and_then(|c| c.with_strategy(strategy)).expect("valid");

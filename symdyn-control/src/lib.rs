@@ -26,7 +26,7 @@
 //! let mut controller = SlotineLi::new(Scara, gains, beta).expect("valid gains");
 //! let reference = Reference { q: [0.1, 0.2, 0.05, 0.3], qd: [0.5, -0.2, 0.1, 0.4], qdd: [1.0, 2.0, -0.5, 0.3],
 //!     phase: Phase::Acceleration };
-//! let measured = Measurement { q: reference.q, qd: reference.qd };
+//! let measured = Measurement { q: reference.q, qd: reference.qd, current: None };
 //! let tau = controller.step(0.0, 0.005, &measured, &reference);
 //! let want = Scara.inverse_dynamics(&reference.q, &reference.qd, &reference.qdd, &beta);
 //! assert!(tau.iter().zip(&want).all(|(a, b)| (a - b).abs() <= 1e-9 * (1.0 + b.abs())));

@@ -39,6 +39,10 @@
 //! `H q̇` look like `H (q̇ − δ q̈)`, an error proportional to the acceleration — while a delay of the whole
 //! prediction, rows and torque alike, changes nothing but when the estimates learn.
 //!
+//! Where the drives report their motor currents ([`Measurement::current`]), [`SlotineLi::with_current_feedback`]
+//! makes the prediction's drive model start from the measured current instead of the D/A code it sent (the current
+//! of the instant delayed with the rows).
+//!
 //! # Hold lead (beyond the paper)
 //!
 //! The torque computed at `t_k` is held until `t_{k+1}`: on average it acts half a period late, and the loop
@@ -121,6 +125,8 @@ pub struct SlotineLi<M: RobotModel<N, B>, const N: usize, const B: usize> {
     encoder: Option<Box<EncoderEstimator<N>>>,
     /// The last torques output, newest first: as many as the prediction's delay needs (one without a delay).
     outputs: std::collections::VecDeque<[f64; N]>,
+    /// The measured currents of the last instants, newest first, as deep as `outputs`.
+    currents: std::collections::VecDeque<Option<[f64; N]>>,
     /// How many outputs `outputs` keeps.
     output_depth: usize,
 }
@@ -215,6 +221,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
             coulomb_velocity: 0.0,
             encoder: None,
             outputs: std::collections::VecDeque::with_capacity(1),
+            currents: std::collections::VecDeque::with_capacity(1),
             output_depth: 1,
         })
     }
@@ -293,6 +300,24 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         Ok(self)
     }
 
+    /// Predicts with the drives' measured currents instead of the D/A codes sent: the torque of the interval before an
+    /// instant is `torque_per_ampere` × the current measured at that instant (the current loop has settled on the
+    /// interval's set point by then), through the current loop's lag as before; an instant without a current
+    /// measurement falls back on the D/A code. Needs the prediction drives ([`SlotineLi::with_prediction_drives`]).
+    pub fn with_current_feedback(mut self) -> Result<Self, ControlError> {
+        match self.composite.as_deref_mut() {
+            Some(c) if c.has_drives() => c.use_measured_current(),
+            _ => {
+                return Err(ControlError::BadCompositeSetting {
+                    setting: "current feedback",
+                    value: f64::NAN,
+                    requirement: "set after the prediction drives (with_prediction_drives)",
+                });
+            }
+        }
+        Ok(self)
+    }
+
     /// What the least-squares composite update did at the last step (its rows, weights and tracking term; see
     /// [`PredictionStep`]), `None` before the first step and without a least-squares composite adaptation.
     pub fn prediction_step(&self) -> Option<&PredictionStep<N, B>> {
@@ -335,6 +360,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         let estimator = EncoderEstimator::new(settings, sample_period)?;
         self.output_depth = settings.smoothing_half_width + 1;
         self.outputs = std::collections::VecDeque::with_capacity(self.output_depth);
+        self.currents = std::collections::VecDeque::with_capacity(self.output_depth);
         self.encoder = Some(Box::new(estimator));
         Ok(self)
     }
@@ -523,6 +549,7 @@ fn extrapolate<const N: usize>(
     let m = Measurement {
         q: std::array::from_fn(|j| measured.q[j] + h * measured.qd[j] + half * reference.qdd[j]),
         qd: std::array::from_fn(|j| measured.qd[j] + h * reference.qdd[j]),
+        current: measured.current,
     };
     (m, r)
 }
@@ -546,6 +573,10 @@ fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Res
 impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for SlotineLi<M, N, B> {
     fn step(&mut self, t: f64, dt: f64, measured: &Measurement<N>, reference: &Reference<N>) -> [f64; N] {
         self.advance_strategy(t);
+        if self.currents.len() == self.output_depth {
+            self.currents.pop_back();
+        }
+        self.currents.push_front(measured.current);
         // With encoder-only sensing: the causal estimate for the law, the delayed one for the prediction.
         let (estimated, sample);
         let measured = match self.encoder.as_deref_mut() {
@@ -558,15 +589,16 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for Slot
                     Some(v) => std::array::from_fn(|j| v[j] + lag * reference.qdd[j]),
                     None => reference.qd,
                 };
-                estimated = Measurement { q: measured.q, qd };
+                estimated = Measurement { q: measured.q, qd, current: measured.current };
                 sample = e.delayed().and_then(|d| {
-                    self.outputs.get(d.delay).map(|held| PredictionSample { q: d.q, qd: d.qd, held: *held })
+                    let current = self.currents.get(d.delay).copied().flatten();
+                    self.outputs.get(d.delay).map(|held| PredictionSample { q: d.q, qd: d.qd, held: *held, current })
                 });
                 &estimated
             }
             None => {
                 let held = self.outputs.front().copied().unwrap_or([0.0; N]);
-                sample = Some(PredictionSample { q: measured.q, qd: measured.qd, held });
+                sample = Some(PredictionSample { q: measured.q, qd: measured.qd, held, current: measured.current });
                 measured
             }
         };

@@ -82,7 +82,10 @@ fn pid_derivative_is_the_filtered_difference_without_a_kick() {
     let gains = PidGains { derivative_time_constant: 0.01, ..PidGains::pid(0.0, 0.0, 2.0) };
     let mut c = Pid::new([gains]).expect("valid");
     let at = |q: f64| {
-        (Measurement { q: [q], qd: [0.0] }, Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill })
+        (
+            Measurement { q: [q], qd: [0.0], current: None },
+            Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill },
+        )
     };
     let dt = 0.001;
     let (m, r) = at(0.0);
@@ -101,8 +104,10 @@ fn pid_derivative_is_the_filtered_difference_without_a_kick() {
 fn pid_anti_windup_keeps_the_integrator_near_the_limit() {
     let limited = PidGains { output_limit: 10.0, tracking_time_constant: 0.01, ..PidGains::pid(5.0, 100.0, 0.0) };
     let mut c = Pid::new([limited]).expect("valid");
-    let (m, r) =
-        (Measurement { q: [0.0], qd: [0.0] }, Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill });
+    let (m, r) = (
+        Measurement { q: [0.0], qd: [0.0], current: None },
+        Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill },
+    );
     let mut u = [0.0];
     for k in 0..5000 {
         u = c.step(k as f64 * 0.001, 0.001, &m, &r);
@@ -172,8 +177,10 @@ fn the_step_equivalent_loop_keeps_the_continuous_step_response() {
     // K_P + K_I t + (K_D/T_f) e^{−t/T_f} at t = k dt: the step response of K_P + K_I/s + K_D s/(1 + T_f s).
     let (kp, ki, kd, tf, dt) = (40.0, 300.0, 0.8, 0.004, 0.001);
     let mut pid = Pid::new([PidGains::step_equivalent(kp, ki, kd, tf, 0.0)]).expect("valid gains");
-    let (m, r) =
-        (Measurement { q: [0.0], qd: [0.0] }, Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill });
+    let (m, r) = (
+        Measurement { q: [0.0], qd: [0.0], current: None },
+        Reference { q: [1.0], qd: [0.0], qdd: [0.0], phase: Phase::Standstill },
+    );
     for k in 0..40 {
         let t = k as f64 * dt;
         let got = pid.step(t, dt, &m, &r)[0];

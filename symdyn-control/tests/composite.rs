@@ -101,7 +101,7 @@ fn least_squares_gain_falls_with_information_and_forgetting_is_bounded() {
     let mut c = SlotineLi::new(Scara, g, truth).and_then(|c| c.with_composite(settings)).expect("valid");
     run(&Scara, &truth, &mut c, &scara_fourier(), 0.005, 4, 5.0, 1.0);
     let rest = Reference { q: [0.1, 0.2, 0.1, 0.3], qd: [0.0; 4], qdd: [0.0; 4], phase: Phase::Standstill };
-    let measured = Measurement { q: rest.q, qd: [0.0; 4] };
+    let measured = Measurement { q: rest.q, qd: [0.0; 4], current: None };
     for k in 0..4000 {
         c.step(5.0 + k as f64 * 0.005, 0.005, &measured, &rest);
     }
@@ -142,7 +142,7 @@ fn coulomb_smoothing_replaces_the_sign_of_the_law() {
     let v = 0.01;
     for (qd_ref, e) in [(0.002, 0.0), (-0.004, 1e-4), (0.5, 0.0)] {
         let reference = Reference { q: [0.1], qd: [qd_ref], qdd: [0.3], phase: Phase::Acceleration };
-        let measured = Measurement { q: [0.1 - e], qd: [qd_ref] };
+        let measured = Measurement { q: [0.1 - e], qd: [qd_ref], current: None };
         let qrd = qd_ref + 10.0 * e;
         let mut sign = SlotineLi::new(Emps, gains, beta).expect("valid");
         let mut smooth = SlotineLi::new(Emps, gains, beta).and_then(|c| c.with_coulomb_smoothing(v)).expect("valid");
@@ -188,7 +188,7 @@ struct Sees<C, F> {
 
 impl<C: Controller<4>, F: FnMut(&Measurement<4>, f64) -> [f64; 4]> Controller<4> for Sees<C, F> {
     fn step(&mut self, t: f64, dt: f64, measured: &Measurement<4>, reference: &Reference<4>) -> [f64; 4] {
-        let m = Measurement { q: measured.q, qd: (self.velocity)(measured, dt) };
+        let m = Measurement { q: measured.q, qd: (self.velocity)(measured, dt), current: measured.current };
         self.inner.step(t, dt, &m, reference)
     }
     fn estimates(&self) -> Option<&[f64]> {
@@ -251,4 +251,15 @@ fn encoder_estimation_converges_where_a_lagging_velocity_biases() {
     eprintln!("after 10 s from 5×: worst relative error, encoder estimation {e:.2e}, lagging velocity {l:.2e}");
     assert!(e <= 0.01, "encoder estimation: worst relative error {e}");
     assert!(l >= 3.0 * e, "the lagging velocity did not bias the estimates: {l} against {e}");
+}
+
+/// Current feedback replaces the D/A code of the prediction's drive model, so it needs one.
+#[test]
+fn current_feedback_needs_the_prediction_drives() {
+    let truth = Scara.nominal_base_parameters();
+    let plain = SlotineLi::new(Scara, gains(), truth).expect("valid");
+    let err = plain.clone().with_current_feedback().expect_err("no composite");
+    assert!(matches!(err, ControlError::BadCompositeSetting { setting: "current feedback", .. }), "{err}");
+    let err = plain.with_composite(least_squares()).and_then(|c| c.with_current_feedback()).expect_err("no drives");
+    assert!(matches!(err, ControlError::BadCompositeSetting { setting: "current feedback", .. }), "{err}");
 }

@@ -110,7 +110,7 @@ fn lyapunov_function_does_not_increase_in_continuous_time() {
     let fv: [f64; 4] = [truth[8], truth[10], truth[12], truth[14]];
     let derivative = |t: f64, x: &Joint| -> (Joint, f64) {
         let reference = trajectory.reference(t);
-        let measured = Measurement { q: x.q, qd: x.qd };
+        let measured = Measurement { q: x.q, qd: x.qd, current: None };
         let law = controller.continuous_time(&x.c, &measured, &reference);
         let qdd = Scara.forward_dynamics(&x.q, &x.qd, &law.tau, &truth);
         // The predicted decrease rate sᵀ (K_D + F_v) s.
@@ -135,7 +135,7 @@ fn lyapunov_function_does_not_increase_in_continuous_time() {
         },
     };
     let v_of = |t: f64, x: &Joint| {
-        controller.lyapunov(&x.c, &Measurement { q: x.q, qd: x.qd }, &trajectory.reference(t), &truth)
+        controller.lyapunov(&x.c, &Measurement { q: x.q, qd: x.qd, current: None }, &trajectory.reference(t), &truth)
     };
     // Start off the reference, with zero integral, so that s and q_r − q are not zero.
     let start = trajectory.reference(0.0);
@@ -211,6 +211,7 @@ fn discrete_step_matches_the_continuous_time_law() {
     let measured = Measurement {
         q: std::array::from_fn(|j| reference.q[j] + 0.01 * (j as f64 - 1.5)),
         qd: std::array::from_fn(|j| reference.qd[j] - 0.05 * j as f64),
+        current: None,
     };
     let state = *controller.state();
     let law = controller.continuous_time(&state, &measured, &reference);
@@ -325,7 +326,7 @@ fn gains_and_controller_are_generic_over_models() {
     let mut controller = SlotineLi::new(Emps, gains, truth).expect("valid");
     let reference =
         symdyn_control::Reference { q: [0.1], qd: [0.2], qdd: [0.0], phase: symdyn_control::Phase::ConstantVelocity };
-    let tau = controller.step(0.0, 0.001, &Measurement { q: [0.09], qd: [0.2] }, &reference);
+    let tau = controller.step(0.0, 0.001, &Measurement { q: [0.09], qd: [0.2], current: None }, &reference);
     assert!(tau[0].is_finite(), "torque {tau:?}");
     assert_ne!(controller.parameter_estimates(), &truth, "the estimates adapt on a tracking error");
 }

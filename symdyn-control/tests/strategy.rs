@@ -56,7 +56,7 @@ fn gains() -> SlotineLiGains<4, 15> {
 fn off_reference(phase: Phase) -> (Measurement<4>, Reference<4>) {
     let reference =
         Reference { q: [0.3, -0.4, 0.1, 0.8], qd: [0.5, 0.4, 0.05, -0.6], qdd: [1.0, -2.0, 0.3, 1.5], phase };
-    let measured = Measurement { q: [0.25, -0.35, 0.09, 0.7], qd: [0.2, 0.6, 0.0, -0.2] };
+    let measured = Measurement { q: [0.25, -0.35, 0.09, 0.7], qd: [0.2, 0.6, 0.0, -0.2], current: None };
     (measured, reference)
 }
 

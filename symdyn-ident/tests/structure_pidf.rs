@@ -363,7 +363,7 @@ fn the_designed_pidf_runs_as_the_control_crates_loop() {
     let pid = |velocity: f64| {
         let mut pid = Pid::new([c.gains]).unwrap();
         move |k: usize, e: f64| {
-            let measured = Measurement { q: [0.0], qd: [0.0] };
+            let measured = Measurement { q: [0.0], qd: [0.0], current: None };
             let desired = Reference { q: [e], qd: [velocity], qdd: [0.0], phase: Phase::Acceleration };
             pid.step(k as f64 * TS, TS, &measured, &desired)[0]
         }

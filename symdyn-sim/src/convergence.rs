@@ -137,6 +137,16 @@
 //! | encoder only (the default) | 0.27 % (MX4) | 0.39 % (XYR2) |
 //! | encoder only, white position noise of one count | 0.45 % (ZZR2) | 0.58 % (MXR3) |
 //! | encoder only, three counts of noise | 2.06 % (ZZR2) | 5.74 % (XZR3), 9 saturated samples |
+//! | encoder only, prediction from the measured currents, exact | 0.27 % (MX4) | 0.35 % (XYR3) |
+//! | … with white current noise of 10 mA | 0.67 % (MXR2) | 0.53 % (XYR3) |
+//! | … of 50 mA | 3.74 % (MXR2) | 2.50 % (XYR2) |
+//! | … of 200 mA | 15.3 % (MXR2) | 10.9 % (XYR2) |
+//!
+//! (the runs' RMS motor currents are 0.4–2.9 A on the SCARA, 0.7–3.2 A on the PUMA). By default the prediction uses
+//! the D/A code the controller sends, which it knows exactly; [`EncoderSensing::current_noise`] makes the drives
+//! report their currents instead ([`Simulation::with_current_measurement`]) and the prediction use them
+//! ([`SlotineLi::with_current_feedback`]) — the current measured at an instant is the set point the loop has
+//! settled on over the interval before it, and its noise goes straight into the fitted torque.
 //!
 //! By plain relative error the encoder-only runs end within 1.1 % (SCARA, ZZ4) and 8.6 % (PUMA, XYR2, 0.05 % of
 //! joint 2's torque); the ideal ones within 2.4 % and 1.6 % (see "The small parameters" below). The tracking over
@@ -230,8 +240,8 @@ use symdyn_control::{
 use crate::drive::{DriveError, Drives};
 use crate::log::Log;
 use crate::simulation::{
-    Actuation, CoulombFriction, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, PositionNoise, RunBudget, RunSize, RunTooLarge,
-    SimError, Simulation, VelocityMeasurement,
+    Actuation, CoulombFriction, DEFAULT_DRIVE_STEP, DEFAULT_IDEAL_STEP, MeasurementNoise, RunBudget, RunSize,
+    RunTooLarge, SimError, Simulation, VelocityMeasurement,
 };
 use information::{InformationObserver, Observed};
 
@@ -265,6 +275,10 @@ pub struct EncoderSensing {
     pub position_noise: NoiseLevel,
     /// Seed of the noise.
     pub noise_seed: u64,
+    /// `None`: the prediction's torque is the D/A code the controller sends (which it knows exactly). `Some(σ)`: the
+    /// drives report their motor currents with white Gaussian noise of `σ` A, and the prediction uses them
+    /// instead ([`SlotineLi::with_current_feedback`]).
+    pub current_noise: Option<f64>,
 }
 
 impl EncoderSensing {
@@ -274,6 +288,7 @@ impl EncoderSensing {
             estimation: EncoderEstimation::for_period(sample_period),
             position_noise: NoiseLevel::Absolute(0.0),
             noise_seed: 1,
+            current_noise: None,
         }
     }
 }
@@ -751,6 +766,11 @@ impl<const N: usize, const B: usize> ConvergenceConfig<N, B> {
             if !(level.is_finite() && level >= 0.0) {
                 return bad("sensing.position_noise", level, "non-negative and finite");
             }
+            if let Some(sigma) = e.current_noise
+                && !(sigma.is_finite() && sigma >= 0.0)
+            {
+                return bad("sensing.current_noise", sigma, "non-negative and finite");
+            }
             // The estimator checks its own settings; here, that its window fits the reference motion: the centred
             // fit spans 2h + 1 samples, short against the fastest harmonic's period.
             let span = (2 * e.estimation.smoothing_half_width) as f64 * self.sample_period;
@@ -1139,10 +1159,21 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
             }))?;
         }
     }
-    let (velocity, noise) = match config.sensing {
-        Sensing::Ideal => (config.velocity, None),
+    let (velocity, noise, currents) = match config.sensing {
+        Sensing::Ideal => (config.velocity, None, None),
         Sensing::Encoder(e) => {
             controller = controller.with_encoder_estimation(e.estimation, config.sample_period)?;
+            // Measured currents feed the prediction's drive model, where there is one.
+            let drive_model = config.composite.is_some()
+                && !config.ideal_actuators
+                && (config.predict_dac || config.predict_current_lag);
+            let currents = match e.current_noise {
+                Some(sigma) if drive_model => {
+                    controller = controller.with_current_feedback()?;
+                    Some(MeasurementNoise { deviation: [sigma; N], seed: e.noise_seed.wrapping_add(1) })
+                }
+                _ => None,
+            };
             // The measurement's velocity is the plain difference of the counts, which the controller ignores.
             let deviation = match e.position_noise {
                 NoiseLevel::Absolute(level) => [level; N],
@@ -1154,14 +1185,16 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
                     }
                 }),
             };
-            let noise = deviation.iter().any(|d| *d > 0.0).then_some(PositionNoise { deviation, seed: e.noise_seed });
-            (VelocityMeasurement::FilteredDifference { cutoff: f64::INFINITY }, noise)
+            let noise =
+                deviation.iter().any(|d| *d > 0.0).then_some(MeasurementNoise { deviation, seed: e.noise_seed });
+            (VelocityMeasurement::FilteredDifference { cutoff: f64::INFINITY }, noise, currents)
         }
     };
     let actuation = if config.ideal_actuators { Actuation::Ideal } else { Actuation::Drives(drives) };
     let sim = Simulation::new(model.clone(), truth, actuation, config.sample_period)?
         .with_velocity_measurement(velocity)
         .with_position_noise(noise)
+        .with_current_measurement(currents)
         .with_coulomb_friction(config.coulomb_friction)
         .with_budget(config.budget);
     let mut observer = InformationObserver::new(truth, initial, controller.gains().gamma_inverse);

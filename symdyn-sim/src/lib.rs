@@ -60,6 +60,6 @@ pub use symdyn_control::motion as trajectory;
 pub use drive::{CurrentLoop, DaConverter, DcMotor, Drive, DriveError, Drives, Encoder};
 pub use log::{Log, Sample, Saturation, SaturationCounts};
 pub use simulation::{
-    Actuation, CoulombFriction, DivergenceLimits, Integrator, PositionNoise, RunBudget, RunSize, RunTooLarge, SimError,
-    Simulation, VelocityMeasurement, wall_time,
+    Actuation, CoulombFriction, DivergenceLimits, Integrator, MeasurementNoise, RunBudget, RunSize, RunTooLarge,
+    SimError, Simulation, VelocityMeasurement, wall_time,
 };

@@ -409,7 +409,8 @@ pub struct Simulation<M, const N: usize, const B: usize> {
     sample_period: f64,
     integrator: Option<Integrator>,
     velocity: VelocityMeasurement,
-    position_noise: Option<PositionNoise<N>>,
+    position_noise: Option<MeasurementNoise<N>>,
+    current_measurement: Option<MeasurementNoise<N>>,
     coulomb: CoulombFriction,
     divergence: DivergenceLimits,
     initial: Option<([f64; N], [f64; N])>,
@@ -505,6 +506,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             integrator: None,
             velocity: VelocityMeasurement::default(),
             position_noise: None,
+            current_measurement: None,
             coulomb: CoulombFriction::default(),
             divergence: DivergenceLimits::default(),
             initial: None,
@@ -525,8 +527,15 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
     }
 
     /// Adds white Gaussian noise to each measured position before the encoder rounds it (`None`: none).
-    pub fn with_position_noise(mut self, noise: Option<PositionNoise<N>>) -> Self {
+    pub fn with_position_noise(mut self, noise: Option<MeasurementNoise<N>>) -> Self {
         self.position_noise = noise;
+        self
+    }
+
+    /// Reports the drives' motor currents to the controller ([`Measurement::current`]) with white Gaussian noise
+    /// (`None`: no current measurement; with ideal actuators there is none either way).
+    pub fn with_current_measurement(mut self, noise: Option<MeasurementNoise<N>>) -> Self {
+        self.current_measurement = noise;
         self
     }
 
@@ -628,10 +637,10 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 }
             }
         }
-        if let Some(noise) = self.position_noise {
+        for (setting, noise) in [("position noise", self.position_noise), ("current noise", self.current_measurement)] {
             // Zero is allowed: no noise.
-            if let Some(d) = noise.deviation.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
-                return Err(SimError::BadSetting { setting: "position noise", value: *d });
+            if let Some(d) = noise.iter().flat_map(|n| n.deviation.iter()).find(|d| !(d.is_finite() && **d >= 0.0)) {
+                return Err(SimError::BadSetting { setting, value: *d });
             }
         }
         if let CoulombFriction::Smooth { velocity } = self.coulomb {
@@ -801,6 +810,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             previous: [0.0; N],
             velocity: [0.0; N],
             noise: self.position_noise.map(|n| (n, ChaCha8Rng::seed_from_u64(n.seed))),
+            current_noise: self.current_measurement.map(|n| (n, ChaCha8Rng::seed_from_u64(n.seed))),
         };
         let report_every = (intervals / 200).max(1);
         progress(0.0);
@@ -941,7 +951,14 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 filter.velocity
             }
         };
-        Measurement { q, qd }
+        let current = match (drives, filter.current_noise.as_mut()) {
+            (Some(_), Some((noise, rng))) => Some(std::array::from_fn(|j| {
+                let n = if noise.deviation[j] > 0.0 { noise.deviation[j] * standard_normal(rng) } else { 0.0 };
+                y[2][j] + n
+            })),
+            _ => None,
+        };
+        Measurement { q, qd, current }
     }
 }
 
@@ -949,15 +966,16 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
 struct VelocityFilter<const N: usize> {
     previous: [f64; N],
     velocity: [f64; N],
-    noise: Option<(PositionNoise<N>, ChaCha8Rng)>,
+    noise: Option<(MeasurementNoise<N>, ChaCha8Rng)>,
+    current_noise: Option<(MeasurementNoise<N>, ChaCha8Rng)>,
 }
 
-/// White Gaussian noise on the measured positions, added before the encoder rounds them: what the controller of
-/// [`Simulation::with_position_noise`] reads is the count of `q + n`, `n ~ N(0, deviation²)` independent per joint
-/// and sample.
+/// White Gaussian noise on a measurement, independent per joint and sample: on the positions before the encoder
+/// rounds them (what the controller of [`Simulation::with_position_noise`] reads is the count of `q + n`,
+/// `n ~ N(0, deviation²)`), or on the motor currents ([`Simulation::with_current_measurement`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PositionNoise<const N: usize> {
-    /// Standard deviation per joint (rad or m), non-negative.
+pub struct MeasurementNoise<const N: usize> {
+    /// Standard deviation per joint (rad or m; A for a current), non-negative.
     pub deviation: [f64; N],
     /// Seed of the noise sequence.
     pub seed: u64,

@@ -130,6 +130,24 @@ mod release {
         }
     }
 
+    /// The prediction from the drives' measured currents instead of the D/A codes, with 50 mA of white noise on
+    /// them (the runs' RMS currents are 0.4–3.2 A): every base parameter within 10 % judged, no saturated sample.
+    #[test]
+    fn with_noisy_measured_currents_within_ten_percent() {
+        let measured = |sensing: &mut Sensing| {
+            let Sensing::Encoder(e) = sensing else { panic!("the default sensing is the encoder") };
+            e.current_noise = Some(0.05);
+        };
+        let mut c = scara();
+        measured(&mut c.sensing);
+        let r = convergence::run(Scara, &c, &mut |_| {}).expect("runs");
+        assert_converged("SCARA, measured currents ± 50 mA", &r, 0.10, &[0.01, 0.005, 0.002, 0.01], 2e-4);
+        let mut c = puma3();
+        measured(&mut c.sensing);
+        let r = convergence::run(Puma5603Dof, &c, &mut |_| {}).expect("runs");
+        assert_converged("PUMA 3-DOF, measured currents ± 50 mA", &r, 0.10, &[0.005, 0.005, 0.005], 2e-4);
+    }
+
     /// The reproduction: the paper's law (fixed `Γ`, plain PI current loops) on a paper-like cycle of single-joint
     /// and joint-group moves with dwells ends, after 300 s, with significant SCARA parameters off by more than 10 %
     /// (19 % measured; the paper's Table 1: up to 69 %) — the defaults reach 5 % on the same cycle's kind of plant in

@@ -9,8 +9,8 @@ use generated::{Emps, Scara};
 use symdyn_control::motion::{MotionCycle, Profile};
 use symdyn_control::{Phase, Reference, RobotModel, Trajectory};
 use symdyn_sim::{
-    Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, RunBudget, RunSize, RunTooLarge, SimError,
-    Simulation, VelocityMeasurement,
+    Actuation, CoulombFriction, DivergenceLimits, Drive, Drives, Integrator, MeasurementNoise, RunBudget, RunSize,
+    RunTooLarge, SimError, Simulation, VelocityMeasurement,
 };
 
 /// Standing still at `q`.
@@ -381,4 +381,41 @@ fn a_divergence_names_the_bounds_it_left() {
     }
     assert!(err.to_string().starts_with("the simulation diverged at t = "), "{err}");
     assert!(std::error::Error::source(&err).is_none(), "a divergence has no source to repeat");
+}
+
+/// With a current measurement the controller sees each drive's motor current at the instant (the log's), with the
+/// noise asked for; without one, or with ideal actuators, it sees none.
+#[test]
+fn the_drives_report_their_currents_when_asked() {
+    let drive = Drive::sized_for(100.0, 0.2, 1000.0).expect("sizable");
+    let drives = Actuation::Drives(Drives { joints: [drive] });
+    let sim = Simulation::new(Emps, Emps.nominal_base_parameters(), drives, 1e-3).expect("valid plant");
+    let torque = |k: usize| [40.0 * (0.05 * k as f64).sin()];
+    let run = |sim: Simulation<Emps, 1, 4>| {
+        let mut c = Scripted { torque, calls: Vec::new() };
+        let log = sim.run(&mut c, &Hold([0.0]), 0.3).expect("runs");
+        (c.calls, log)
+    };
+    let (calls, _) = run(sim.clone());
+    assert!(calls.iter().all(|(_, m)| m.current.is_none()), "no current measurement unless asked");
+    let exact = MeasurementNoise { deviation: [0.0], seed: 3 };
+    let (calls, log) = run(sim.clone().with_current_measurement(Some(exact)));
+    for ((_, m), s) in calls.iter().zip(&log.samples) {
+        assert_eq!(m.current, Some(s.current), "at {} s", s.t);
+    }
+    assert!(log.samples.iter().any(|s| s.current[0].abs() > 0.1), "the drive carried current");
+    let sigma = 0.02;
+    let (calls, log) =
+        run(sim.clone().with_current_measurement(Some(MeasurementNoise { deviation: [sigma], seed: 3 })));
+    let errors: Vec<f64> =
+        calls.iter().zip(&log.samples).map(|((_, m), s)| m.current.expect("measured")[0] - s.current[0]).collect();
+    let rms = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    assert!((rms / sigma - 1.0).abs() < 0.15, "noise rms {rms} for σ = {sigma} over {} samples", errors.len());
+    let ideal = Simulation::new(Emps, Emps.nominal_base_parameters(), Actuation::Ideal, 1e-3).expect("valid plant");
+    let (calls, _) = run(ideal.with_current_measurement(Some(exact)));
+    assert!(calls.iter().all(|(_, m)| m.current.is_none()), "no drives, no current");
+    let bad = sim.with_current_measurement(Some(MeasurementNoise { deviation: [f64::NAN], seed: 3 }));
+    let mut c = Scripted { torque, calls: Vec::new() };
+    let err = bad.run(&mut c, &Hold([0.0]), 0.1).expect_err("NaN noise");
+    assert!(matches!(err, SimError::BadSetting { setting: "current noise", .. }), "{err}");
 }

@@ -69,6 +69,8 @@ pub struct Measurement<const N: usize> {
     pub q: [f64; N],
     /// Measured velocities.
     pub qd: [f64; N],
+    /// Measured motor currents (A), where the drives report them; `None`: no current measurement.
+    pub current: Option<[f64; N]>,
 }
 
 /// A desired joint motion over time.

@@ -210,6 +210,8 @@ pub(crate) struct CompositeState<const N: usize, const B: usize> {
     drives: Option<[PredictionDrive; N]>,
     /// The delivered torque of the drive model.
     delivered: [f64; N],
+    /// The drive model's set point is the measured current where there is one, not the D/A code.
+    measured_current: bool,
 }
 
 impl<const N: usize, const B: usize> CompositeState<N, B> {
@@ -240,7 +242,18 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             last_step: None,
             drives: None,
             delivered: [0.0; N],
+            measured_current: false,
         }
+    }
+
+    /// Whether a drive model is set.
+    pub(crate) fn has_drives(&self) -> bool {
+        self.drives.is_some()
+    }
+
+    /// The drive model's set point from the measured currents (see [`super::SlotineLi::with_current_feedback`]).
+    pub(crate) fn use_measured_current(&mut self) {
+        self.measured_current = true;
     }
 
     /// Predicts with the torque that `drives` deliver for the commands (see [`super::drive_model`]).
@@ -300,7 +313,10 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                 match &self.drives {
                     None => self.tau_f[j] = a * self.tau_f[j] + (1.0 - a) * sample.held[j],
                     Some(d) => {
-                        let held = d[j].set_point_torque(sample.held[j]);
+                        let held = match sample.current.filter(|_| self.measured_current) {
+                            Some(i) => d[j].torque_per_ampere * i[j],
+                            None => d[j].set_point_torque(sample.held[j]),
+                        };
                         d[j].advance(dt, t_f, held, &mut self.delivered[j], &mut self.tau_f[j]);
                     }
                 }
@@ -406,6 +422,8 @@ pub(crate) struct PredictionSample<const N: usize> {
     pub(crate) qd: [f64; N],
     /// The torque held over the interval before the instant.
     pub(crate) held: [f64; N],
+    /// The motor currents measured at the instant, where the drives report them.
+    pub(crate) current: Option<[f64; N]>,
 }
 
 /// The filtered prediction rows of one instant.

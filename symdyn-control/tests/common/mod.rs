@@ -67,7 +67,7 @@ pub fn run<M: RobotModel<N, B>, C: Controller<N>, T: Trajectory<N>, const N: usi
                 tail_error[j] = tail_error[j].max(e);
             }
         }
-        let tau = controller.step(t, dt, &Measurement { q, qd }, &reference);
+        let tau = controller.step(t, dt, &Measurement { q, qd, current: None }, &reference);
         for _ in 0..substeps {
             rk4_step(model, truth, &mut q, &mut qd, &tau, dt / substeps as f64);
         }

@@ -689,7 +689,7 @@ pub fn check(plant: &ArxModel, controller: &Pidf) -> Result<CheckReport, IdentEr
                 }
             }
             y[k] = v;
-            let measured = Measurement { q: [y[k]], qd: [0.0] };
+            let measured = Measurement { q: [y[k]], qd: [0.0], current: None };
             let desired = Reference { q: [reference(k)], qd: [velocity], qdd: [0.0], phase: Phase::Acceleration };
             u[k] = pid.step(k as f64 * ts, ts, &measured, &desired)[0];
         }
