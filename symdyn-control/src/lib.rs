@@ -13,6 +13,7 @@
 //!   (groups, phase masks, freezing, resuming, gain changes) read from TOML or derived from the parameter graph
 //!   ([`strategy::influences_from_model`], [`Strategy::default_for`]); beyond the paper, composite adaptation with a
 //!   gradient or a least-squares gain ([`slotine_li::composite`]), a hold lead and Coulomb smoothing;
+//! - [`noise`]: the standard normal draws of simulated measurements and excitations;
 //! - [`estimation`]: velocity from encoder positions, causal for a law and zero-phase delayed for identification;
 //! - [`ComputedTorque`] with fixed estimates, [`PdGravity`], and the decentralized [`Pid`] (PIDF).
 //!
@@ -42,6 +43,7 @@ pub mod error;
 pub mod estimation;
 pub mod gains;
 pub mod motion;
+pub mod noise;
 pub mod pd_gravity;
 pub mod pid;
 pub mod slotine_li;

@@ -127,8 +127,6 @@ pub struct SlotineLi<M: RobotModel<N, B>, const N: usize, const B: usize> {
     outputs: std::collections::VecDeque<[f64; N]>,
     /// The measured currents of the last instants, newest first, as deep as `outputs`.
     currents: std::collections::VecDeque<Option<[f64; N]>>,
-    /// How many outputs `outputs` keeps.
-    output_depth: usize,
 }
 
 /// Bounds that keep the physically non-negative base parameters non-negative: masses (`M…`, `MR…` followed by a
@@ -222,7 +220,6 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
             encoder: None,
             outputs: std::collections::VecDeque::with_capacity(1),
             currents: std::collections::VecDeque::with_capacity(1),
-            output_depth: 1,
         })
     }
 
@@ -358,11 +355,15 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
         sample_period: f64,
     ) -> Result<Self, ControlError> {
         let estimator = EncoderEstimator::new(settings, sample_period)?;
-        self.output_depth = settings.smoothing_half_width + 1;
-        self.outputs = std::collections::VecDeque::with_capacity(self.output_depth);
-        self.currents = std::collections::VecDeque::with_capacity(self.output_depth);
         self.encoder = Some(Box::new(estimator));
+        self.outputs = std::collections::VecDeque::with_capacity(self.history_depth());
+        self.currents = std::collections::VecDeque::with_capacity(self.history_depth());
         Ok(self)
+    }
+
+    /// How many instants of outputs and currents the prediction needs: its delay and one more.
+    fn history_depth(&self) -> usize {
+        self.encoder.as_ref().map_or(0, |e| e.settings().smoothing_half_width) + 1
     }
 
     /// The encoder estimator's settings, `None` when the controller uses the measured velocity.
@@ -554,6 +555,12 @@ fn extrapolate<const N: usize>(
     (m, r)
 }
 
+/// Puts `x` at the front of `recent`, keeping the newest `depth` entries.
+fn remember<T>(recent: &mut std::collections::VecDeque<T>, depth: usize, x: T) {
+    recent.truncate(depth.saturating_sub(1));
+    recent.push_front(x);
+}
+
 fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Result<(), ControlError> {
     let n = strategy.len().max(model.len());
     for index in 0..n {
@@ -573,10 +580,8 @@ fn compare_names(what: &'static str, strategy: &[String], model: &[&str]) -> Res
 impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for SlotineLi<M, N, B> {
     fn step(&mut self, t: f64, dt: f64, measured: &Measurement<N>, reference: &Reference<N>) -> [f64; N] {
         self.advance_strategy(t);
-        if self.currents.len() == self.output_depth {
-            self.currents.pop_back();
-        }
-        self.currents.push_front(measured.current);
+        let depth = self.history_depth();
+        remember(&mut self.currents, depth, measured.current);
         // With encoder-only sensing: the causal estimate for the law, the delayed one for the prediction.
         let (estimated, sample);
         let measured = match self.encoder.as_deref_mut() {
@@ -652,10 +657,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Controller<N> for Slot
                 self.state.integral[j] += dt * signals.e[j];
             }
         }
-        if self.outputs.len() == self.output_depth {
-            self.outputs.pop_back();
-        }
-        self.outputs.push_front(tau);
+        remember(&mut self.outputs, depth, tau);
         tau
     }
 

@@ -135,14 +135,15 @@
 //! | encoder only, prediction with the commanded torque | 0.65 % (IA3) | 0.47 % (XZR3) |
 //! | ideal tachometer (prediction with the torque the drives deliver, the default) | 0.31 % (ZZR2) | 0.07 % (XYR3) |
 //! | encoder only (the default) | 0.27 % (MX4) | 0.39 % (XYR2) |
-//! | encoder only, white position noise of one count | 0.45 % (ZZR2) | 0.58 % (MXR3) |
-//! | encoder only, three counts of noise | 2.06 % (ZZR2) | 5.74 % (XZR3), 9 saturated samples |
+//! | encoder only, white position noise of one count | 0.45 % (ZZR2) | 0.69 % (MXR3) |
+//! | encoder only, three counts of noise | 2.16 % (ZZR2) | 6.23 % (XZR3), 13 saturated samples |
 //! | encoder only, prediction from the measured currents, exact | 0.27 % (MX4) | 0.35 % (XYR3) |
-//! | … with white current noise of 10 mA | 0.67 % (MXR2) | 0.53 % (XYR3) |
-//! | … of 50 mA | 3.74 % (MXR2) | 2.50 % (XYR2) |
-//! | … of 200 mA | 15.3 % (MXR2) | 10.9 % (XYR2) |
+//! | … with white current noise of 10 mA | 1.28 % (ZZR2) | 0.53 % (XYR3) |
+//! | … of 50 mA | 5.42 % (ZZR2) | 1.92 % (YZ2) |
+//! | … of 200 mA | 20.9 % (ZZR2) | 7.72 % (MXR3) |
 //!
-//! (the runs' RMS motor currents are 0.4–2.9 A on the SCARA, 0.7–3.2 A on the PUMA). By default the prediction uses
+//! (the runs' RMS motor currents are 0.4–2.9 A on the SCARA, 0.7–3.2 A on the PUMA; the noisy rows are one noise
+//! sequence each, and another seed moves them by up to half their value). By default the prediction uses
 //! the D/A code the controller sends, which it knows exactly; [`EncoderSensing::current_noise`] makes the drives
 //! report their currents instead ([`Simulation::with_current_measurement`]) and the prediction use them
 //! ([`SlotineLi::with_current_feedback`]) — the current measured at an instant is the set point the loop has

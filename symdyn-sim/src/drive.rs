@@ -232,17 +232,7 @@ impl DaConverter {
     /// The converter's output for the set point `x` (rounded to the nearest code) and whether `x` was beyond the
     /// code range (saturation).
     pub fn convert(&self, x: f64) -> (f64, bool) {
-        let step = self.step();
-        let max_code = ((1u64 << (self.bits - 1)) - 1) as f64;
-        let min_code = -((1u64 << (self.bits - 1)) as f64);
-        let code = (x / step).round();
-        if code > max_code {
-            (max_code * step, true)
-        } else if code < min_code {
-            (min_code * step, true)
-        } else {
-            (code * step, false)
-        }
+        symdyn_control::slotine_li::drive_model::dac_output(x, self.step(), self.bits)
     }
 }
 

@@ -29,8 +29,9 @@
 //! With ideal actuators only `q`, `q̇` move (the other rows stay zero) and the joint torque is the held command. `F_C` is the Coulomb friction
 //! as set by [`CoulombFriction`].
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use symdyn_control::noise::standard_normal;
 use symdyn_control::{Controller, Measurement, Reference, Trajectory};
 use symdyn_model::RobotModel;
 
@@ -979,13 +980,6 @@ pub struct MeasurementNoise<const N: usize> {
     pub deviation: [f64; N],
     /// Seed of the noise sequence.
     pub seed: u64,
-}
-
-/// A standard normal draw (Box–Muller on two uniform draws in (0, 1]).
-fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
 }
 
 const SIGNALS: [&str; ROWS] = ["position", "velocity", "current", "current-loop integrator", "sensor output"];

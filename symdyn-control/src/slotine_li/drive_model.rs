@@ -17,6 +17,16 @@
 //!
 //! (for `T_a = T`: `f(dt) = u + (f − u + (a − u) dt/T) e^{−dt/T}`; for `T_a = 0`: the plain hold, `a = u`).
 
+/// A bipolar D/A converter's output for the set point `x`: the nearest of the codes `−2^(bits−1) … 2^(bits−1) − 1`
+/// times `step`, and whether `x` was beyond the code range (saturated). The one rounding rule of the converters,
+/// the simulator's (`symdyn_sim::DaConverter`) and the controller's model of them.
+pub fn dac_output(x: f64, step: f64, bits: u32) -> (f64, bool) {
+    let max_code = ((1u64 << (bits - 1)) - 1) as f64;
+    let min_code = -((1u64 << (bits - 1)) as f64);
+    let code = (x / step).round();
+    (code.clamp(min_code, max_code) * step, code > max_code || code < min_code)
+}
+
 /// One joint's drive as the controller knows it (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PredictionDrive {
@@ -64,13 +74,7 @@ impl PredictionDrive {
     /// times the torque per ampere.
     pub fn set_point_torque(&self, torque: f64) -> f64 {
         let current = torque / self.torque_per_ampere;
-        let converted = if self.dac_step > 0.0 {
-            let max_code = ((1u64 << (self.dac_bits - 1)) - 1) as f64;
-            let min_code = -((1u64 << (self.dac_bits - 1)) as f64);
-            (current / self.dac_step).round().clamp(min_code, max_code) * self.dac_step
-        } else {
-            current
-        };
+        let converted = if self.dac_step > 0.0 { dac_output(current, self.dac_step, self.dac_bits).0 } else { current };
         converted.clamp(-self.current_limit, self.current_limit) * self.torque_per_ampere
     }
 

@@ -24,13 +24,12 @@
 //! The designed series writes itself as the identification's CSV input with
 //! `symdyn_control::motion::write_motion_csv`.
 
-use std::f64::consts::PI;
-
 use nalgebra::{DMatrix, SymmetricEigen};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 pub use symdyn_control::motion::FourierTrajectory;
 use symdyn_control::motion::{FourierJoint, JointLimits, TrajectoryError};
+use symdyn_control::noise::standard_normal;
 use symdyn_model::RobotModel;
 
 use super::IdimError;
@@ -275,8 +274,8 @@ pub fn design_excitation<M: RobotModel<N, B>, const N: usize, const B: usize>(
         for l in 0..lh {
             for (joint, v) in joints.iter_mut().zip(&vel) {
                 if let (Some(a), Some(b)) = (joint.sine.get_mut(l), joint.cosine.get_mut(l)) {
-                    *a += sigma * v * gaussian(&mut rng);
-                    *b += sigma * v * gaussian(&mut rng);
+                    *a += sigma * v * standard_normal(&mut rng);
+                    *b += sigma * v * standard_normal(&mut rng);
                 }
             }
         }
@@ -304,11 +303,4 @@ pub fn design_excitation<M: RobotModel<N, B>, const N: usize, const B: usize>(
         initial_condition_number: power(initial),
         evaluations,
     })
-}
-
-/// A standard normal sample (Box–Muller).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
 }
