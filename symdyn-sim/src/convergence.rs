@@ -143,7 +143,7 @@
 //! | … of 200 mA | 20.9 % (ZZR2) | 7.72 % (MXR3) |
 //!
 //! (the runs' RMS motor currents are 0.4–2.9 A on the SCARA, 0.7–3.2 A on the PUMA; the noisy rows are one noise
-//! sequence each, and another seed moves them by up to half their value). By default the prediction uses
+//! sequence each: with another generator the 50 mA rows read 3.74 % and 2.50 %) By default the prediction uses
 //! the D/A code the controller sends, which it knows exactly; [`EncoderSensing::current_noise`] makes the drives
 //! report their currents instead ([`Simulation::with_current_measurement`]) and the prediction use them
 //! ([`SlotineLi::with_current_feedback`]) — the current measured at an instant is the set point the loop has
