@@ -1,7 +1,7 @@
-//! `symdyn converge` run as a user runs it, on short runs (the convergence targets themselves are checked by the
-//! release tests of symdyn-sim): the exact `--json` object, the table, the figures and the signal log, the same for
-//! `--multistep` and `--payload`, and bad input ending with exit code 1 (2 for usage errors) and a message naming the
-//! problem.
+//! `symdyn converge` run as a user runs it, on short runs (the convergence targets themselves are checked by
+//! symdyn-sim's `tests/convergence_targets.rs`): the exact `--json` object, the table, the figures and the signal log,
+//! the same for `--multistep` and `--payload`, and bad input ending with exit code 1 (2 for usage errors) and a
+//! message naming the problem.
 
 use std::path::Path;
 use std::process::Output;

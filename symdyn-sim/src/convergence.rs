@@ -4,7 +4,7 @@
 //! [`payload`] carry out the paper's procedure for larger robots and for an unknown load; [`report`] prints the
 //! reports as the paper's tables (and as one JSON-ready object).
 //!
-//! A short run (from `tests/convergence.rs`; `tests/release_convergence.rs` runs the full 60 s):
+//! A short run (from `tests/convergence.rs`; `tests/convergence_targets.rs` runs the full 60 s):
 //!
 //! ```
 //! use generated::Scara;

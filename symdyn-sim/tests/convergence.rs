@@ -1,4 +1,4 @@
-//! The convergence test's library on short runs (the long ones are in `release_convergence.rs`): configuration
+//! The convergence test's library on short runs (the long ones are in `convergence_targets.rs`): configuration
 //! errors, the report's shape against the log, the accuracy and judged-error formulas, the motions, the map
 //! between the 3-DOF and the 6-DOF PUMA, and the payload's parameters.
 

@@ -247,7 +247,7 @@ def failing(numeric, generated):
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    symdyn = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "..", "target", "release", "symdyn")
+    symdyn = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "..", "target", "debug", "symdyn")
     root = robots_dir()
     rng = np.random.default_rng(2026)
     failed = False

@@ -1,13 +1,12 @@
-//! The paper's convergence tests and better (release only; `cargo test --release -p symdyn-sim --test
-//! release_convergence`): the SCARA at 5 ms (Table 1) and the 3-DOF PUMA 560 at 1 ms (Table 2) from 5× initial
+//! The paper's convergence tests and better, over the full 60 s runs (about 15 s in the test profile, which
+//! optimizes): the SCARA at 5 ms (Table 1) and the 3-DOF PUMA 560 at 1 ms (Table 2) from 5× initial
 //! estimates with drives and the encoder count as the only measurement (the default sensing), every base parameter
 //! within 5 % (judged by torque where it is 0 or tiny, see `symdyn_sim::convergence`), no saturation, millimetre
 //! tracking; within 10 % with a count of position noise; the same with an ideal tachometer; the paper's own law on the paper's kind of
 //! motion ending far off, as in its tables; the 6-DOF PUMA by the multistep procedure; and a payload recovered with
 //! the robot frozen.
 
-#[cfg(not(debug_assertions))]
-mod release {
+mod targets {
     use generated::{Puma560, Puma5603Dof, Scara};
     use symdyn_control::RobotModel;
     use symdyn_sim::convergence::{

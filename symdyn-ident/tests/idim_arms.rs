@@ -1,14 +1,11 @@
-//! Release-build identification runs of the big arms (`cargo test --release -p symdyn-ident --test release_idim`):
-//! the 7-DOF Panda model along an optimized Fourier trajectory (base parameters within 1 % from noise-free data, a
+//! Identification runs of the big arms: the 7-DOF Panda model along an optimized Fourier trajectory (base parameters within 1 % from noise-free data, a
 //! payload within 2 %), and the 6-DOF PUMA's reported standard deviations against the spread over seeded noisy
 //! repetitions.
 
-#[cfg(not(debug_assertions))]
 #[path = "support/idim.rs"]
 mod support;
 
-#[cfg(not(debug_assertions))]
-mod release {
+mod targets {
     use generated::{Panda, Puma560};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;

@@ -1,12 +1,10 @@
-//! Longer convergence runs (release only): on the SCARA's phase-labelled work cycle from 5× initial estimates, the
+//! Longer convergence runs: on the SCARA's phase-labelled work cycle from 5× initial estimates, the
 //! default strategy derived from the parameter graph ends closer to the true parameters than the plain law; on the
 //! exciting Fourier motion the plain law brings all but link 2's inertial group within 5 %.
 
-#[cfg(not(debug_assertions))]
 mod common;
 
-#[cfg(not(debug_assertions))]
-mod release {
+mod targets {
     use super::common::{relative_errors, run, scara_cycle, scara_fourier, scara_gains};
     use generated::Scara;
     use symdyn_control::strategy::influences_from_model;
