@@ -62,20 +62,10 @@ mod targets {
             );
         }
         assert_eq!(r.saturated_samples, 0, "{label}: saturation {:?}", r.log.saturation_counts());
-        for j in 0..N {
-            assert!(
-                r.max_tracking_error[j] <= tracking[j],
-                "{label} q{}: max tracking error {} > {}",
-                j + 1,
-                r.max_tracking_error[j],
-                tracking[j]
-            );
-            assert!(
-                r.final_tracking_error[j] <= settled,
-                "{label} q{}: tracking error over the last tenth {} > {settled}",
-                j + 1,
-                r.final_tracking_error[j]
-            );
+        for (j, (&max, &bound)) in r.max_tracking_error.iter().zip(tracking).enumerate() {
+            assert!(max <= bound, "{label} q{}: max tracking error {max} > {bound}", j + 1);
+            let last = r.final_tracking_error[j];
+            assert!(last <= settled, "{label} q{}: tracking error over the last tenth {last} > {settled}", j + 1);
         }
     }
 
