@@ -8,8 +8,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use generated::Panda;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use symdyn_control::noise::standard_normal;
 use symdyn_ident::idim::{
     ExcitationOptions, FrictionTerms, IdentifyOptions, Layout, Record, design_excitation, identify, simulate,
 };
@@ -26,8 +27,7 @@ fn panda_record() -> Record {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for tau in &mut record.tau {
         for v in tau.iter_mut() {
-            let (u1, u2): (f64, f64) = (rng.random::<f64>().max(f64::MIN_POSITIVE), rng.random());
-            *v += 0.1 * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+            *v += 0.1 * standard_normal(&mut rng);
         }
     }
     record

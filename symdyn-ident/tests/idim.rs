@@ -14,7 +14,8 @@ use symdyn_model::RobotModel;
 
 #[path = "support/idim.rs"]
 mod support;
-use support::{assert_within_one_percent, gaussian};
+use support::assert_within_one_percent;
+use symdyn_control::noise::standard_normal;
 
 /// An optimized excitation of the 3-DOF PUMA (few iterations: debug builds run the tests).
 fn puma_excitation() -> FourierTrajectory<3> {
@@ -91,7 +92,7 @@ fn reported_standard_deviations_match_the_spread_over_noisy_repetitions() {
     let mut variances = [0.0; 4];
     let options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
     for _ in 0..reps {
-        let tau: Vec<[f64; 1]> = clean.iter().map(|f| [f + noise * gaussian(&mut rng)]).collect();
+        let tau: Vec<[f64; 1]> = clean.iter().map(|f| [f + noise * standard_normal(&mut rng)]).collect();
         let record = Record::from_samples("noisy EMPS", &time, &q, None, &tau).expect("valid");
         let id = identify(&model, &record, None, &options).expect("identified");
         for (v, s) in variances.iter_mut().zip(&id.estimate.std) {

@@ -15,7 +15,8 @@ mod targets {
     };
     use symdyn_model::RobotModel;
 
-    use super::support::{assert_within_one_percent, gaussian, load, with_load};
+    use super::support::{assert_within_one_percent, load, with_load};
+    use symdyn_control::noise::standard_normal;
 
     fn panda_excitation() -> symdyn_ident::idim::FourierTrajectory<7> {
         let options = ExcitationOptions { iterations: 150, seed: 21, ..ExcitationOptions::default() };
@@ -58,7 +59,7 @@ mod targets {
         for _ in 0..reps {
             let mut record = clean.clone();
             for (j, tau) in record.tau.iter_mut().enumerate() {
-                tau.iter_mut().for_each(|v| *v += noise[j] * gaussian(&mut rng));
+                tau.iter_mut().for_each(|v| *v += noise[j] * standard_normal(&mut rng));
             }
             let id = identify(&model, &record, None, &id_options).expect("identified");
             for (v, s) in variances.iter_mut().zip(&id.estimate.std) {

@@ -4,22 +4,16 @@
 //! parameters as well as with a cutoff chosen by hand from the known harmonics, where `fs/20` does not.
 
 use generated::Emps;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use symdyn_control::Trajectory;
 use symdyn_control::motion::FourierJoint;
+use symdyn_control::noise::standard_normal;
 use symdyn_ident::idim::filter::Butterworth;
 use symdyn_ident::idim::{
     CutoffReason, CutoffRule, FourierTrajectory, IdentifyOptions, Preprocess, Record, VelocitySignal, choose_cutoff,
     identify, prepare_both,
 };
-
-/// A standard normal sample.
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
 
 /// A Fourier motion of base frequency `base` (Hz) whose joint `j` has harmonics `1 ..= top[j]`, velocity amplitudes
 /// `amplitude / l` (rad/s or m/s), for `periods` periods.
@@ -52,9 +46,9 @@ fn record<const N: usize>(
     for &t in &time {
         let (p, v, a) = trajectory.state(t);
         let f = torque(v, a);
-        q.push(p.map(|x| x + sigma_q * gaussian(&mut rng)));
-        qd.push(v.map(|x| x + sigma_qd.unwrap_or(0.0) * gaussian(&mut rng)));
-        tau.push(f.map(|x| x + sigma_tau * gaussian(&mut rng)));
+        q.push(p.map(|x| x + sigma_q * standard_normal(&mut rng)));
+        qd.push(v.map(|x| x + sigma_qd.unwrap_or(0.0) * standard_normal(&mut rng)));
+        tau.push(f.map(|x| x + sigma_tau * standard_normal(&mut rng)));
     }
     let qd = sigma_qd.map(|_| qd.as_slice());
     Record::from_samples("simulated", &time, &q, qd, &tau).expect("finite, increasing")
@@ -117,7 +111,7 @@ fn noise_that_is_not_white_is_not_taken_for_motion() {
     let trajectory = fourier(0.1, [5], 0.4, 2);
     let mut r = record(&trajectory, (0.0, None, 0.0), |_, _| [0.0], 4);
     let mut rng = ChaCha8Rng::seed_from_u64(8);
-    let white: Vec<f64> = r.q[0].iter().map(|_| 3e-4 * gaussian(&mut rng)).collect();
+    let white: Vec<f64> = r.q[0].iter().map(|_| 3e-4 * standard_normal(&mut rng)).collect();
     let colored = Butterworth::low_pass(1, 250.0, 1000.0).expect("valid").filtfilt(&white);
     r.q[0].iter_mut().zip(&colored).for_each(|(q, n)| *q += n);
     let uniform = r.uniform().expect("uniform");

@@ -2,8 +2,9 @@
 //! and coloured noise (seeded), PIDF designs on an integrator-plus-lag plant and on the paper's eq. 9/10 plant, and
 //! the errors for bad arguments.
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use symdyn_control::noise::standard_normal;
 use symdyn_control::{Controller, Measurement, Phase, Pid, PidGains, PidLoop, PidTransferFunction, Reference};
 use symdyn_ident::joint::arx::gls::GlsOptions;
 use symdyn_ident::joint::arx::{ArxModel, IdentError, Series};
@@ -13,21 +14,14 @@ use symdyn_ident::joint::structure::{self, Method, Row, SelectOptions, Structure
 
 const TS: f64 = 1e-3;
 
-/// A standard normal sample (Box–Muller).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(1e-300);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
 /// `A y = B z⁻ᵈ x + v` for white Gaussian `x` (unit variance) and the noise `v` (from `e`, white with standard
 /// deviation `sigma`, coloured by `1/F` when `f` is not empty: `v(t) = −Σ fᵢ v(t−i) + e(t)`).
 fn simulate(a: &[f64], b: &[f64], delay: usize, f: &[f64], sigma: f64, n: usize, seed: u64) -> Series {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let x: Vec<f64> = (0..n).map(|_| gaussian(&mut rng)).collect();
+    let x: Vec<f64> = (0..n).map(|_| standard_normal(&mut rng)).collect();
     let mut v = vec![0.0; n];
     for t in 0..n {
-        let mut value = sigma * gaussian(&mut rng);
+        let mut value = sigma * standard_normal(&mut rng);
         for (i, fi) in f.iter().enumerate() {
             if t > i {
                 value -= fi * v[t - i - 1];

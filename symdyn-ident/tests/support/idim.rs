@@ -1,18 +1,9 @@
 // Each test crate that includes this file uses a different subset of its items.
 #![allow(dead_code)]
-//! Shared by the IDIM tests (debug and release): Gaussian noise, a load on the last link as standard parameters, and
-//! the check that identified values lie within 1 % of the truth.
+//! Shared by the IDIM tests: a load on the last link as standard parameters, and the check that identified values lie
+//! within 1 % of the truth (the noise they add is `symdyn_control::noise::standard_normal`).
 
-use rand::Rng;
-use rand_chacha::ChaCha8Rng;
 use symdyn_model::RobotModel;
-
-/// A standard normal sample (Box–Muller).
-pub fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-}
 
 /// A load of mass `m`, centre of mass `c` (last link frame) and diagonal inertia `i_c` about its centre of mass,
 /// as standard parameters about the frame origin (parallel axes), written out here independently of the library.
