@@ -15,7 +15,7 @@ mod targets {
     };
     use symdyn_model::RobotModel;
 
-    use super::support::{assert_within_one_percent, load, with_load};
+    use super::support::{assert_payload_within, assert_within_one_percent, load, with_load};
     use symdyn_control::noise::standard_normal;
 
     fn panda_excitation() -> symdyn_ident::idim::FourierTrajectory<7> {
@@ -93,22 +93,6 @@ mod targets {
         let layout = Layout::new(&model, &FrictionTerms::none());
         let record = simulate(&model, &layout, &beta, &panda_excitation(), 500.0).expect("simulated");
         let id = identify_payload(&model, &record, None, &PayloadOptions::default()).expect("identified");
-        let p = &id.payload;
-        assert!(p.identifiable.iter().all(|&b| b), "all ten identifiable on the Panda: {:?}", p.identifiable);
-        let (mass, _) = p.mass.expect("mass");
-        assert!((mass - m).abs() <= 0.02 * m, "mass: got {mass}, want {m}");
-        let (com, _) = p.com.expect("centre of mass");
-        for a in 0..3 {
-            assert!((com[a] - c[a]).abs() <= 0.02 * c[a].abs(), "COM[{a}]: got {}, want {}", com[a], c[a]);
-        }
-        let inertia = p.inertia_com.expect("inertia");
-        for a in 0..3 {
-            assert!(
-                (inertia[a][a] - i_c[a]).abs() <= 0.02 * i_c[a],
-                "I_c[{a}][{a}]: got {}, want {}",
-                inertia[a][a],
-                i_c[a]
-            );
-        }
+        assert_payload_within(&id.payload, m, c, i_c, 0.02);
     }
 }

@@ -9,7 +9,7 @@ use symdyn_ident::idim::{
 
 #[path = "support/idim.rs"]
 mod support;
-use support::{load, with_load};
+use support::{assert_payload_within, load, with_load};
 
 #[test]
 fn a_load_on_the_puma_3dof_is_recovered_within_two_percent() {
@@ -23,23 +23,14 @@ fn a_load_on_the_puma_3dof_is_recovered_within_two_percent() {
     let id = identify_payload(&model, &record, None, &PayloadOptions::default()).expect("identified");
     let p = &id.payload;
     assert_eq!(p.link, 3);
-    assert!(p.identifiable.iter().all(|&b| b), "all ten identifiable on the 3-DOF PUMA: {:?}", p.identifiable);
-    let (mass, _) = p.mass.expect("mass");
-    assert!((mass - m).abs() <= 0.02 * m, "mass: got {mass}, want {m}");
-    let (com, com_std) = p.com.expect("centre of mass");
+    assert_payload_within(p, m, c, i_c, 0.02);
+    let (_, com_std) = p.com.expect("centre of mass");
     for a in 0..3 {
-        assert!((com[a] - c[a]).abs() <= 0.02 * c[a].abs(), "COM[{a}]: got {}, want {}", com[a], c[a]);
         assert!(com_std[a] > 0.0 && com_std[a] < 0.01 * c[a].abs(), "COM[{a}] std {}", com_std[a]);
     }
     let inertia = p.inertia_com.expect("inertia about the centre of mass");
-    for a in 0..3 {
-        assert!(
-            (inertia[a][a] - i_c[a]).abs() <= 0.02 * i_c[a],
-            "I_c[{a}][{a}]: got {}, want {}",
-            inertia[a][a],
-            i_c[a]
-        );
-        for (b, value) in inertia[a].iter().enumerate().filter(|(b, _)| *b != a) {
+    for (a, row) in inertia.iter().enumerate() {
+        for (b, value) in row.iter().enumerate().filter(|(b, _)| *b != a) {
             assert!(value.abs() <= 0.02 * i_c[0], "I_c[{a}][{b}]: got {value}, want 0");
         }
     }

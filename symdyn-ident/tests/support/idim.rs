@@ -1,8 +1,10 @@
 // Each test crate that includes this file uses a different subset of its items.
 #![allow(dead_code)]
-//! Shared by the IDIM tests: a load on the last link as standard parameters, and the check that identified values lie
-//! within 1 % of the truth (the noise they add is `symdyn_control::noise::standard_normal`).
+//! Shared by the IDIM tests: a load on the last link as standard parameters, the check that identified values lie
+//! within 1 % of the truth, and the check of an identified load (the noise they add is
+//! `symdyn_control::noise::standard_normal`).
 
+use symdyn_ident::idim::payload::Payload;
 use symdyn_model::RobotModel;
 
 /// A load of mass `m`, centre of mass `c` (last link frame) and diagonal inertia `i_c` about its centre of mass,
@@ -40,5 +42,22 @@ pub fn assert_within_one_percent(names: &[String], values: &[f64], truth: &[f64]
         let (got, want) = (values[i], truth[i]);
         let tol = 0.01 * want.abs() + 1e-6 * largest;
         assert!((got - want).abs() <= tol, "{name}: got {got}, want {want} (tolerance {tol:e})");
+    }
+}
+
+/// An identified load with every parameter identifiable: its mass, centre of mass and the diagonal of its inertia
+/// about the centre of mass within `tolerance` (relative) of `m`, `c`, `i_c`.
+pub fn assert_payload_within(p: &Payload, m: f64, c: [f64; 3], i_c: [f64; 3], tolerance: f64) {
+    assert!(p.identifiable.iter().all(|&b| b), "all ten load parameters identifiable: {:?}", p.identifiable);
+    let (mass, _) = p.mass.expect("mass");
+    assert!((mass - m).abs() <= tolerance * m, "mass: got {mass}, want {m}");
+    let (com, _) = p.com.expect("centre of mass");
+    for a in 0..3 {
+        assert!((com[a] - c[a]).abs() <= tolerance * c[a].abs(), "COM[{a}]: got {}, want {}", com[a], c[a]);
+    }
+    let inertia = p.inertia_com.expect("inertia about the centre of mass");
+    for a in 0..3 {
+        let got = inertia[a][a];
+        assert!((got - i_c[a]).abs() <= tolerance * i_c[a], "I_c[{a}][{a}]: got {got}, want {}", i_c[a]);
     }
 }
