@@ -42,10 +42,19 @@
 //! 21 link visits they replace on a 6-joint arm; so does the bilinear part of each link's Slotine–Li wrench formed
 //! once per link as a 3 × 3 map of `ω` applied to each column's transported axis (about 45 operations per link
 //! against about 15 saved per dense (column, link) pair); `C` as half the derivative of `C(q, q̇) q̇` with respect to
-//! `q̇` takes 1420 in forward mode and 1717 in reverse mode (PUMA 560, against 1367 then); the
-//! inverse dynamics spends about 90 operations per middle link (rotations of `ω`, `ω̇`, `V̇`; `U`; the Euler
-//! moment; `MS × V̇`, `U MS`) and 20 per joint backward; what is left of `sin² + cos² = 1` (the differences of
-//! squares `P_xx − P_yy` of the second link, `cos 2q` times `q̇₁²`) would need the sines of multiple angles.
+//! `q̇` takes 1420 in forward mode and 1717 in reverse mode (PUMA 560, against 1367 then).
+//!
+//! Where the inverse dynamics' operations go (PUMA 560, 531): links 2–6 take 64, 80, 97, 90, 84, the backward
+//! pass 77 (about 15 per joint once pruned), the drive terms 38. A middle link keeps 7 base parameters in its joint
+//! frame (`XXR XY XZ YZ ZZR MXR MY`; `YY`, `MZ`, `M` are grouped away) and spends 51 on its motion — `ω` 7, `ω̇` 11,
+//! the products `ω_a ω_b` and `U` 15, the next origin's `Rᵀ(V̇ + U p)` 18 — and 46 on its wrench: `U MS` 9, the Euler
+//! moment 29, `MS × V̇` 8. The 7 parameters meet 24 (parameter, wrench component) pairs and the backward pass needs
+//! every component, so 24 products by β per link are the least this recursion can do; its shape is at its floor, and
+//! a count much below 531 needs another algorithm, not an edit. What is left: one rotation by `q₂ + q₃` in the
+//! backward pass (about −4: the projection on joint 1's axis of the wrench of links 3–6); `sin² + cos² = 1` does not
+//! pay, since links 2 and 3 need `ω_x²` and `ω_y²` one by one (for `U₀₀`, `U₁₁`) and writing them with
+//! `cos 2(q₂ + q₃)` takes 9 operations where they take 6 (sine and cosine are free in this count, the products and
+//! sums around them are not).
 //!
 //! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 2591 (4.88× the
 //! inverse dynamics) and `forward_dynamics_derivatives` 4263 for the PUMA 560; 4253 (6.5×) and 6758 for the 7-DOF
