@@ -160,22 +160,23 @@ const MULTISTEP_ROBOT: &str = "puma560";
 /// wrist into link 3.
 const MULTISTEP_WRIST: [f64; 3] = [0.0; 3];
 
-/// A number ≥ 0.
-fn non_negative(text: &str) -> Result<f64, String> {
+/// A finite number that `accept` takes, else the error saying it `must be a {what} number`.
+fn number_that(text: &str, accept: fn(f64) -> bool, what: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be a non-negative number, got {v}")),
+        Ok(v) if v.is_finite() && accept(v) => Ok(v),
+        Ok(v) => Err(format!("must be a {what} number, got {v}")),
         Err(_) => Err(format!("`{text}` is not a number")),
     }
 }
 
+/// A number ≥ 0.
+fn non_negative(text: &str) -> Result<f64, String> {
+    number_that(text, |v| v >= 0.0, "non-negative")
+}
+
 /// A number > 0.
 fn positive(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        Ok(v) => Err(format!("must be a positive number, got {v}")),
-        Err(_) => Err(format!("`{text}` is not a number")),
-    }
+    number_that(text, |v| v > 0.0, "positive")
 }
 
 /// The load of `--payload MASS[,CX,CY,CZ]` and `--payload-inertia IXX,IXY,IXZ,IYY,IYZ,IZZ`, checked by

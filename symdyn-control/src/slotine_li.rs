@@ -284,16 +284,8 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
                 return Err(ControlError::BadCompositeSetting { setting, value, requirement });
             }
         }
-        match self.composite.as_deref_mut() {
-            Some(c) => c.set_drives(drives),
-            None => {
-                return Err(ControlError::BadCompositeSetting {
-                    setting: "prediction drives",
-                    value: f64::NAN,
-                    requirement: "set after the composite adaptation (with_composite)",
-                });
-            }
-        }
+        self.composite_for("prediction drives", "set after the composite adaptation (with_composite)", |_| true)?
+            .set_drives(drives);
         Ok(self)
     }
 
@@ -302,21 +294,41 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> SlotineLi<M, N, B> {
     /// interval's set point by then), through the current loop's lag as before; an instant without a current
     /// measurement falls back on the D/A code. Needs the prediction drives ([`SlotineLi::with_prediction_drives`]).
     pub fn with_current_feedback(mut self) -> Result<Self, ControlError> {
-        match self.composite.as_deref_mut() {
-            Some(c) if c.has_drives() => c.use_measured_current(),
-            _ => {
-                return Err(ControlError::BadCompositeSetting {
-                    setting: "current feedback",
-                    value: f64::NAN,
-                    requirement: "set after the prediction drives (with_prediction_drives)",
-                });
-            }
-        }
+        self.composite_for(
+            "current feedback",
+            "set after the prediction drives (with_prediction_drives)",
+            CompositeState::has_drives,
+        )?
+        .use_measured_current();
         Ok(self)
     }
 
+    /// Keeps a record of every least-squares composite update for [`SlotineLi::prediction_step`] (a copy of the
+    /// instant's rows, for diagnostics that follow the fit; a plain controller does without it). Needs the
+    /// composite adaptation ([`SlotineLi::with_composite`]) first.
+    pub fn with_prediction_record(mut self) -> Result<Self, ControlError> {
+        self.composite_for("prediction record", "set after the composite adaptation (with_composite)", |_| true)?
+            .record_steps();
+        Ok(self)
+    }
+
+    /// The composite state, for a setting that needs it in the state `ready` tells (else the error naming
+    /// `setting` and what it needs).
+    fn composite_for(
+        &mut self,
+        setting: &'static str,
+        requirement: &'static str,
+        ready: impl Fn(&CompositeState<N, B>) -> bool,
+    ) -> Result<&mut CompositeState<N, B>, ControlError> {
+        match self.composite.as_deref_mut() {
+            Some(c) if ready(c) => Ok(c),
+            _ => Err(ControlError::BadCompositeSetting { setting, value: f64::NAN, requirement }),
+        }
+    }
+
     /// What the least-squares composite update did at the last step (its rows, weights and tracking term; see
-    /// [`PredictionStep`]), `None` before the first step and without a least-squares composite adaptation.
+    /// [`PredictionStep`]), `None` before the first step, without a least-squares composite adaptation, and unless
+    /// recorded ([`SlotineLi::with_prediction_record`]).
     pub fn prediction_step(&self) -> Option<&PredictionStep<N, B>> {
         self.composite.as_ref().and_then(|c| c.last_step())
     }

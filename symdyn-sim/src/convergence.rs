@@ -1059,17 +1059,12 @@ pub fn parameter_rows<M: RobotModel<N, B>, T: Trajectory<N>, const N: usize, con
                 (0..N).map(|j| if torque[j] > 0.0 { columns[j][i] / torque[j] } else { 0.0 }).fold(0.0, f64::max);
             let torque_share = real.abs() * sensitivity;
             let error_torque_share = (est - real).abs() * sensitivity;
-            let judged_error = if torque_share >= SIGNIFICANT_TORQUE_SHARE {
-                (est - real).abs() / real.abs()
+            // Relative to |real| where significant, else to the value that would carry the significant share.
+            let (judged_error, judged_scale) = if torque_share >= SIGNIFICANT_TORQUE_SHARE {
+                ((est - real).abs() / real.abs(), real.abs())
             } else {
-                error_torque_share / SIGNIFICANT_TORQUE_SHARE
-            };
-            let judged_scale = if torque_share >= SIGNIFICANT_TORQUE_SHARE {
-                real.abs()
-            } else if sensitivity > 0.0 {
-                SIGNIFICANT_TORQUE_SHARE / sensitivity
-            } else {
-                f64::INFINITY
+                let scale = if sensitivity > 0.0 { SIGNIFICANT_TORQUE_SHARE / sensitivity } else { f64::INFINITY };
+                (error_torque_share / SIGNIFICANT_TORQUE_SHARE, scale)
             };
             ParameterRow {
                 name: names[i],
@@ -1148,9 +1143,12 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     if let Some(v) = config.coulomb_smoothing {
         controller = controller.with_coulomb_smoothing(v)?;
     }
+    // The prediction's drive model: with a composite adaptation, on drives, with at least one of its parts.
+    let drive_model =
+        config.composite.is_some() && !config.ideal_actuators && (config.predict_dac || config.predict_current_lag);
     if let Some(c) = config.composite {
-        controller = controller.with_composite(c)?;
-        if !config.ideal_actuators && (config.predict_dac || config.predict_current_lag) {
+        controller = controller.with_composite(c)?.with_prediction_record()?;
+        if drive_model {
             controller = controller.with_prediction_drives(drives.joints.map(|d| PredictionDrive {
                 torque_per_ampere: d.torque_per_ampere(),
                 dac_step: if config.predict_dac { d.dac.step() } else { 0.0 },
@@ -1165,9 +1163,6 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
         Sensing::Encoder(e) => {
             controller = controller.with_encoder_estimation(e.estimation, config.sample_period)?;
             // Measured currents feed the prediction's drive model, where there is one.
-            let drive_model = config.composite.is_some()
-                && !config.ideal_actuators
-                && (config.predict_dac || config.predict_current_lag);
             let currents = match e.current_noise {
                 Some(sigma) if drive_model => {
                     controller = controller.with_current_feedback()?;
@@ -1203,10 +1198,9 @@ pub fn run<M: RobotModel<N, B> + Clone, const N: usize, const B: usize>(
     let log = sim.run_with_progress(&mut observed, &trajectory, config.duration, progress)?;
     let estimated = log.final_estimates().map(<[f64]>::to_vec).unwrap_or_default();
     let mut parameters = parameter_rows(&model, &truth, &estimated, &trajectory, config.duration);
-    let least_squares =
-        config.composite.is_some_and(|c| matches!(c.gain, symdyn_control::CompositeGain::LeastSquares(_)));
+    let least_squares = config.composite.filter(|c| matches!(c.gain, symdyn_control::CompositeGain::LeastSquares(_)));
     let (mut weakest_directions, mut residual_rms) = (Vec::new(), 0.0);
-    if let (true, Some(c)) = (least_squares, config.composite) {
+    if let Some(c) = least_squares {
         let info = observer.information(c.filter_time_constant, config.sample_period);
         for (i, row) in parameters.iter_mut().enumerate() {
             row.bias = Some(BiasParts {

@@ -928,10 +928,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
                 Some(inv) => (y[4][j], (y[0][j] - y[4][j]) * inv),
                 None => (y[0][j], y[1][j]),
             };
-            let s = match filter.noise.as_mut() {
-                Some((noise, rng)) if noise.deviation[j] > 0.0 => s + noise.deviation[j] * standard_normal(rng),
-                _ => s,
-            };
+            let s = s + filter.noise.as_mut().map_or(0.0, |source| draw(source, j));
             q[j] = drives.map_or(s, |d| d[j].quantize_position(s));
             rate[j] = sd;
         }
@@ -953,10 +950,7 @@ impl<M: RobotModel<N, B>, const N: usize, const B: usize> Simulation<M, N, B> {
             }
         };
         let current = match (drives, filter.current_noise.as_mut()) {
-            (Some(_), Some((noise, rng))) => Some(std::array::from_fn(|j| {
-                let n = if noise.deviation[j] > 0.0 { noise.deviation[j] * standard_normal(rng) } else { 0.0 };
-                y[2][j] + n
-            })),
+            (Some(_), Some(source)) => Some(std::array::from_fn(|j| y[2][j] + draw(source, j))),
             _ => None,
         };
         Measurement { q, qd, current }
@@ -980,6 +974,11 @@ pub struct MeasurementNoise<const N: usize> {
     pub deviation: [f64; N],
     /// Seed of the noise sequence.
     pub seed: u64,
+}
+
+/// One draw of a measurement's noise for joint `j`; 0, drawing nothing, where its deviation is 0.
+fn draw<const N: usize>((noise, rng): &mut (MeasurementNoise<N>, ChaCha8Rng), j: usize) -> f64 {
+    if noise.deviation[j] > 0.0 { noise.deviation[j] * standard_normal(rng) } else { 0.0 }
 }
 
 const SIGNALS: [&str; ROWS] = ["position", "velocity", "current", "current-loop integrator", "sensor output"];

@@ -10,7 +10,8 @@ mod targets {
     use generated::{Puma560, Puma5603Dof, Scara};
     use symdyn_control::RobotModel;
     use symdyn_sim::convergence::{
-        self, ConvergenceConfig, ConvergenceReport, MotionKind, NoiseLevel, Payload, SIGNIFICANT_TORQUE_SHARE, Sensing,
+        self, ConvergenceConfig, ConvergenceReport, MotionKind, NoiseLevel, ParameterRow, Payload,
+        SIGNIFICANT_TORQUE_SHARE, Sensing,
     };
     use symdyn_sim::{CoulombFriction, Drive};
 
@@ -158,10 +159,27 @@ mod targets {
         assert_eq!(r.saturated_samples, 0, "saturation {:?}", r.log.saturation_counts());
     }
 
+    /// The named parameter's row.
+    fn row<'a, const N: usize>(r: &'a ConvergenceReport<N>, name: &str) -> &'a ParameterRow {
+        r.parameters.iter().find(|p| p.name == name).expect("the parameter")
+    }
+
     /// `|estimated − real| / |real|` of the named parameter.
     fn relative_error<const N: usize>(r: &ConvergenceReport<N>, name: &str) -> f64 {
-        let p = r.parameters.iter().find(|p| p.name == name).expect("the parameter");
-        (p.estimated - p.real).abs() / p.real.abs()
+        row(r, name).relative_error.expect("a nonzero true value")
+    }
+
+    /// The residuals' bias of the named parameter relative to its true value, `|residual| / |real|`.
+    fn residual_bias<const N: usize>(r: &ConvergenceReport<N>, name: &str) -> f64 {
+        let p = row(r, name);
+        p.bias.expect("least-squares adaptation").residual.abs() / p.real.abs()
+    }
+
+    /// The configuration with the prediction's drive model off (the torque of the prediction is the command).
+    fn without_drive_model<const N: usize, const B: usize>(mut c: ConvergenceConfig<N, B>) -> ConvergenceConfig<N, B> {
+        c.predict_dac = false;
+        c.predict_current_lag = false;
+        c
     }
 
     /// The parts of the estimate error add up to the error (the information observer follows the fit exactly),
@@ -179,7 +197,7 @@ mod targets {
                 b.predicted_error()
             );
         }
-        let p = r.parameters.iter().find(|p| p.name == name).expect("the parameter");
+        let p = row(r, name);
         let (error, residual) = (p.estimated - p.real, p.bias.expect("parts").residual);
         assert!(
             share.is_infinite() || (residual - error).abs() <= share * error.abs(),
@@ -215,42 +233,31 @@ mod targets {
         print("SCARA, ideal sensing", &scara_run);
         print("PUMA 3-DOF, ideal sensing", &puma_run);
         // The parts add up; what is left of ZZ4's and XYR2's error is no longer the residuals' bias.
-        for (label, r, name) in [("SCARA", &scara_run.parameters, "ZZ4"), ("PUMA", &puma_run.parameters, "XYR2")] {
-            let p = r.iter().find(|p| p.name == name).expect("the parameter");
-            let residual = p.bias.expect("parts").residual / p.real.abs();
-            assert!(residual.abs() < 0.005, "{label} {name}: the residuals' bias is still {residual}");
+        for (label, residual, name) in
+            [("SCARA", residual_bias(&scara_run, "ZZ4"), "ZZ4"), ("PUMA", residual_bias(&puma_run, "XYR2"), "XYR2")]
+        {
+            assert!(residual < 0.005, "{label} {name}: the residuals' bias is still {residual}");
         }
         assert_explained("SCARA", &scara_run, "ZZ4", f64::INFINITY);
         assert_explained("PUMA", &puma_run, "XYR2", f64::INFINITY);
 
-        let without = |mut c: ConvergenceConfig<4, 15>| {
-            c.predict_dac = false;
-            c.predict_current_lag = false;
-            c
-        };
-        let plain = convergence::run(Scara, &without(scara_ideal()), &mut |_| {}).expect("runs");
+        let plain = convergence::run(Scara, &without_drive_model(scara_ideal()), &mut |_| {}).expect("runs");
         assert!(relative_error(&plain, "ZZ4") > 0.1, "ZZ4 {}", relative_error(&plain, "ZZ4"));
         assert_explained("SCARA without the drive model", &plain, "ZZ4", 0.2);
-        let mut ideal_dac = without(scara_ideal());
+        let mut ideal_dac = without_drive_model(scara_ideal());
         ideal_dac.dac_bits = Some(31);
         let ideal_dac = convergence::run(Scara, &ideal_dac, &mut |_| {}).expect("runs");
-        let zz4 = ideal_dac.parameters.iter().find(|p| p.name == "ZZ4").expect("ZZ4");
-        let residual = zz4.bias.expect("parts").residual.abs() / zz4.real.abs();
+        let residual = residual_bias(&ideal_dac, "ZZ4");
         assert!(residual < 0.01, "SCARA with an ideal D/A converter: ZZ4's residual bias {residual}");
 
-        let without = |mut c: ConvergenceConfig<3, 25>| {
-            c.predict_dac = false;
-            c.predict_current_lag = false;
-            c
-        };
-        let plain = convergence::run(Puma5603Dof, &without(puma3_ideal()), &mut |_| {}).expect("runs");
+        let plain = convergence::run(Puma5603Dof, &without_drive_model(puma3_ideal()), &mut |_| {}).expect("runs");
         assert!(relative_error(&plain, "XYR2") > 0.05, "XYR2 {}", relative_error(&plain, "XYR2"));
         assert_explained("PUMA without the drive model", &plain, "XYR2", 0.2);
-        let mut sensors = without(puma3_ideal());
+        let mut sensors = without_drive_model(puma3_ideal());
         (sensors.dac_bits, sensors.encoders, sensors.coulomb_friction) = (Some(31), false, CoulombFriction::Exact);
         let sensors = convergence::run(Puma5603Dof, &sensors, &mut |_| {}).expect("runs");
         assert!(relative_error(&sensors, "XYR2") > 0.05, "ideal converters and sensors leave XYR2's bias");
-        let mut ideal = without(puma3_ideal());
+        let mut ideal = without_drive_model(puma3_ideal());
         ideal.ideal_actuators = true;
         let ideal = convergence::run(Puma5603Dof, &ideal, &mut |_| {}).expect("runs");
         assert!(relative_error(&ideal, "XYR2") < 0.01, "ideal actuators: XYR2 {}", relative_error(&ideal, "XYR2"));

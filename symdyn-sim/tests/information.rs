@@ -37,6 +37,7 @@ fn observed_run(
         .and_then(|c| c.with_hold_lead(0.5))
         .and_then(|c| c.with_coulomb_smoothing(0.005))
         .and_then(|c| c.with_composite(config.composite.expect("the defaults are composite")))
+        .and_then(|c| c.with_prediction_record())
         .expect("controller");
     let mut observer = InformationObserver::new(truth, initial, config.gains.gamma_inverse);
     let trajectory = convergence::motion(&Scara, &config.motion, duration).expect("motion");

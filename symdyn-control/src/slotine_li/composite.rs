@@ -203,8 +203,11 @@ pub(crate) struct CompositeState<const N: usize, const B: usize> {
     coulomb: [bool; N],
     moving_for: [f64; N],
     least_squares: Option<LeastSquaresState<B>>,
-    /// The least-squares update of the last instant (`None` before the first and for the gradient form).
+    /// The least-squares update of the last instant, kept only when `recording` (`None` before the first and for
+    /// the gradient form).
     last_step: Option<PredictionStep<N, B>>,
+    /// Keep `last_step` (a copy of the rows at every instant, for diagnostics; off in a plain controller).
+    recording: bool,
     /// The drives as the controller knows them: the torque of the prediction is the D/A code's, through the
     /// current loop's lag ([`super::drive_model`]); `None`: the command itself.
     drives: Option<[PredictionDrive; N]>,
@@ -240,6 +243,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
             moving_for: [0.0; N],
             least_squares,
             last_step: None,
+            recording: false,
             drives: None,
             delivered: [0.0; N],
             measured_current: false,
@@ -261,12 +265,18 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
         self.drives = Some(drives);
     }
 
+    /// Keeps the record of every instant's least-squares update (see [`super::SlotineLi::with_prediction_record`]).
+    pub(crate) fn record_steps(&mut self) {
+        self.recording = true;
+    }
+
     /// The least-squares gain `P` (row-major), `None` for the gradient form.
     pub(crate) fn gain_matrix(&self) -> Option<&[[f64; B]; B]> {
         self.least_squares.as_ref().map(|ls| &ls.p)
     }
 
-    /// The least-squares update of the last instant, `None` before the first and for the gradient form.
+    /// The least-squares update of the last instant, `None` before the first, for the gradient form and unless
+    /// recording.
     pub(crate) fn last_step(&self) -> Option<&PredictionStep<N, B>> {
         self.last_step.as_ref()
     }
@@ -347,7 +357,7 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
     }
 
     /// The update of one instant from the filtered rows `w` and torques `tau_f` (rows `used`; `predicting`: the
-    /// prediction term is on), through the gain in force, and its record (`last_step`). An
+    /// prediction term is on), through the gain in force, and its record (`last_step`, when recording). An
     /// instant without a prediction sample passes no rows: the tracking term alone.
     #[allow(clippy::too_many_arguments)] // one instant of the law: every input is a different signal
     fn adapt(
@@ -398,15 +408,17 @@ impl<const N: usize, const B: usize> CompositeState<N, B> {
                 let rows = Rows { w, tau_f: &tau_f, used: use_row };
                 let weight =
                     ls.step(&settings, gains, dt, self.settings.weight, &rows, predicting, estimates, tracking, active);
-                self.last_step = Some(PredictionStep {
-                    dt,
-                    gamma_inverse: gains.gamma_inverse,
-                    active: *active,
-                    tracking: *tracking,
-                    rows: *w,
-                    tau_f,
-                    weight,
-                });
+                if self.recording {
+                    self.last_step = Some(PredictionStep {
+                        dt,
+                        gamma_inverse: gains.gamma_inverse,
+                        active: *active,
+                        tracking: *tracking,
+                        rows: *w,
+                        tau_f,
+                        weight,
+                    });
+                }
             }
         }
     }

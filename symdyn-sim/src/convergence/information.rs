@@ -204,7 +204,8 @@ impl<const B: usize> Information<B> {
     }
 }
 
-/// A [`SlotineLi`] controller whose every least-squares update is fed to an [`InformationObserver`].
+/// A [`SlotineLi`] controller whose every least-squares update is fed to an [`InformationObserver`] (the controller
+/// keeps the record of its updates: [`SlotineLi::with_prediction_record`]).
 #[derive(Debug)]
 pub struct Observed<'a, M: RobotModel<N, B>, const N: usize, const B: usize> {
     /// The controller.
