@@ -56,6 +56,16 @@
 //! `cos 2(q₂ + q₃)` takes 9 operations where they take 6 (sine and cosine are free in this count, the products and
 //! sums around them are not).
 //!
+//! Where a count near 0.45× SymPyBotics' lies. Counted the same way over symmetric links — every link's `XY`,
+//! `XZ`, `YZ` and `MY` fixed at zero — the recursion takes 358 for the PUMA 560 with drive terms (320 without;
+//! Coriolis matrix 905) and 299 (169 multiplications, 130 additions) for the geometry of the Stäubli RX-90 (modified
+//! DH, `α = 0, −90°, 0, 90°, −90°, 90°`, `d₃ = r₄ = 0.45`), where with every base parameter a runtime input it takes
+//! 474 (241, 233); the customized recursion of the textbooks, counted by hand on the RX-90 with all its base
+//! parameters, takes about 497. So a count at or below 435 for the PUMA is reached over symmetric links (358), not
+//! with `β` a runtime argument (a real arm's identified parameters are not symmetric), where this recursion stands at
+//! 531. (Measured by replacing those parameters with the graph's zero in `builders::base_link_parameters`; the
+//! generator has no such option, since the model would then silently ignore entries of `β`.)
+//!
 //! The derivative functions (built in `derivatives.rs`): `inverse_dynamics_derivatives` 2591 (4.88× the
 //! inverse dynamics) and `forward_dynamics_derivatives` 4263 for the PUMA 560; 4253 (6.5×) and 6758 for the 7-DOF
 //! Panda. They are the graph's reverse-mode derivatives of the Newton–Euler recursion, one pass per joint torque for
