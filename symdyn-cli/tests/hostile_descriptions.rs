@@ -129,7 +129,7 @@ fn toml_cases() -> Vec<Case> {
         Case::new("graph: an inertia that is not positive definite")
             .file("r.toml", toml("xx = 0.01, yy = 0.05, zz = 0.05", "xx = 0.01, yy = 0.05, zz = 0.05, xy = 0.2"))
             .args(&["graph", "{dir}/r.toml"])
-            .fails(&["r.toml", "joint 1", "link.inertia", "negative eigenvalue"]),
+            .fails(&["r.toml", "joint 1", "link.inertia", "negative principal moment"]),
         Case::new("inspect: an unknown convention")
             .file("r.toml", toml("convention = \"standard\"", "convention = \"craig\""))
             .args(&["inspect", "{dir}/r.toml"])
@@ -330,7 +330,7 @@ fn urdf_cases() -> Vec<Case> {
         Case::new("eval: a negative mass")
             .file("a.urdf", urdf("<mass value=\"1.0\"/>", "<mass value=\"-1\"/>"))
             .args(&eval_args("{dir}/a.urdf", &EVAL2))
-            .fails(&["link `l2`", "mass -1"]),
+            .fails(&["link `l2`", "the mass must be a finite number ≥ 0 kg, got -1"]),
         Case::new("graph: a zero-length axis")
             .file("a.urdf", urdf("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>"))
             .args(&["graph", "{dir}/a.urdf"])

@@ -182,14 +182,14 @@ fn negative_mass_is_an_error() {
 #[test]
 fn inertia_with_a_negative_eigenvalue_is_an_error() {
     let link = "inertia = { about = \"com\", xx = 0.01, yy = 0.02, zz = 0.02, xy = 0.05 }";
-    assert_joint2_field(load(&two_joints("", &elbow("", link, ""))), "link.inertia", &["negative eigenvalue"]);
+    assert_joint2_field(load(&two_joints("", &elbow("", link, ""))), "link.inertia", &["negative principal moment"]);
 }
 
 #[test]
 fn inertia_about_origin_is_checked_about_the_centre_of_mass() {
     // About the COM: Iyy = 0.1 − 2·0.5² = −0.4.
     let link = "com = [0.5, 0.0, 0.0]\ninertia = { about = \"origin\", xx = 0.01, yy = 0.1, zz = 0.6 }";
-    assert_joint2_field(load(&two_joints("", &elbow("", link, ""))), "link.inertia", &["eigenvalues", "-0.4"]);
+    assert_joint2_field(load(&two_joints("", &elbow("", link, ""))), "link.inertia", &["principal moments", "-0.4"]);
     // The same body written consistently loads, and its standard parameters are the origin tensor as given.
     let link = "com = [0.5, 0.0, 0.0]\ninertia = { about = \"origin\", xx = 0.01, yy = 0.6, zz = 0.6 }";
     let (robot, warnings) = load(&two_joints("", &elbow("", link, ""))).expect("consistent");

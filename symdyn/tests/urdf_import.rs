@@ -380,10 +380,41 @@ fn malformed_xml_is_an_error() {
 fn impossible_inertia_is_an_error_naming_the_link() {
     let negative_mass = TWO_LINK.replace(r#"<mass value="1"/>"#, r#"<mass value="-1"/>"#);
     let message = import_error(&negative_mass, &UrdfOptions::default());
-    assert_eq!(message, "link `link2`: mass -1 is negative or not finite");
+    assert_eq!(message, "link `link2`: the mass must be a finite number ≥ 0 kg, got -1");
     let not_positive = TWO_LINK.replace(r#"ixx="0.01" ixy="0""#, r#"ixx="0.01" ixy="0.5""#);
     let message = import_error(&not_positive, &UrdfOptions::default());
-    assert!(message.starts_with("link `link2`: the inertia tensor has a negative principal moment"), "{message}");
+    assert!(
+        message
+            .starts_with("link `link2`: the inertia tensor about the centre of mass has a negative principal moment"),
+        "{message}"
+    );
+    // Beyond 1e-9 kg m² below zero is refused however small the link.
+    let small = TWO_LINK.replace(r#"ixx="0.01""#, r#"ixx="-2e-9""#);
+    let message = import_error(&small, &UrdfOptions::default());
+    assert!(message.contains("negative principal moment"), "{message}");
+}
+
+/// Published tensors of links whose inertia was left at zero carry rounding noise (the iCub URDF of
+/// example-robot-data: `ixx="0" ixy="0" ixz="1.35525e-20" iyy="0" iyz="0" izz="0"`, principal moments
+/// ±1.36e-20 and 0): read as the zero tensor it is, not refused.
+#[test]
+fn rounding_noise_in_a_published_tensor_is_accepted() {
+    let noisy = TWO_LINK.replace(
+        r#"ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03""#,
+        r#"ixx="0" ixy="0" ixz="1.35525e-20" iyy="0" iyz="0" izz="0""#,
+    );
+    assert_ne!(noisy, TWO_LINK, "the tensor to replace is in the fixture");
+    let (robot, warnings) = import(&noisy, &UrdfOptions::default());
+    assert!(messages(&warnings).is_empty(), "{:#?}", messages(&warnings));
+    assert_eq!(robot.dof(), 2);
+    // A negative diagonal entry within 1e-9 kg m² is accepted with a warning that says so.
+    let slightly = TWO_LINK.replace(r#"ixx="0.01""#, r#"ixx="-1e-10""#);
+    let (_, warnings) = import(&slightly, &UrdfOptions::default());
+    let msgs = messages(&warnings);
+    assert!(
+        msgs.iter().any(|m| m.starts_with("link `link2`: principal moment -1e-10 kg m² is negative by less than 1e-9")),
+        "{msgs:#?}"
+    );
 }
 
 #[test]
@@ -393,7 +424,7 @@ fn odd_inertia_is_a_warning_naming_the_link() {
     let msgs = messages(&warnings);
     assert_eq!(
         msgs,
-        ["link `link1`: mass 0 with a nonzero inertia (principal moments 0.1, 0.2, 0.3): accepted as published"]
+        ["link `link1`: mass 0 with a nonzero inertia (principal moments (0.1, 0.2, 0.3)): accepted as published"]
     );
     let triangle = TWO_LINK.replace(r#"izz="0.03""#, r#"izz="0.04""#);
     let (_, warnings) = import(&triangle, &UrdfOptions::default());

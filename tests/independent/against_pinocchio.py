@@ -36,6 +36,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pinocchio as pin
 
+from published import robots_dir
+
 TOLERANCE = 1e-9
 # The derivatives (forward mode through the Newton-Euler graph, against Pinocchio's analytic recursions).
 TOLERANCE_DERIVATIVES = 1e-8
@@ -63,14 +65,6 @@ ARMS = [
     ("g1_description/urdf/g1_29dof_rev_1_0.urdf", "pelvis", "left_ankle_roll_link"),
     ("g1_description/urdf/g1_29dof_rev_1_0.urdf", "pelvis", "left_wrist_yaw_link"),
 ]
-
-
-def robots_dir():
-    for base in sys.path:
-        d = os.path.join(base, "cmeel.prefix", "share", "example-robot-data", "robots")
-        if os.path.isdir(d):
-            return d
-    sys.exit("example-robot-data is not installed (pip install example-robot-data)")
 
 
 def link_frame(model, name):

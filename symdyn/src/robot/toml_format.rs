@@ -45,7 +45,7 @@
 //! Checks. Every number must be finite (TOML's `nan` and `inf` are errors) and at most
 //! [`MAX_MAGNITUDE`] in magnitude, the arrays `com`, `gravity`, `tool.xyz`, `tool.rpy` (3 entries) and
 //! `position_limits` (2) must have exactly their length, masses ≥ 0, position limits increasing,
-//! velocity limits > 0, joint names unique; an inertia tensor about the centre of mass with a negative eigenvalue is
+//! velocity limits > 0, joint names unique; an inertia tensor about the centre of mass with a negative principal moment is
 //! an error. Inconsistent but common published data (principal moments violating the triangle inequality, a massless
 //! link with inertia) is accepted with a [`Warning`]; see [`super::validate`].
 //!

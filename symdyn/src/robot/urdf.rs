@@ -92,13 +92,17 @@
 //! - ``joint `j`: lower limit 1 is not below upper limit 0``, ``joint `j`: velocity limit -1 is negative or not a number``,
 //!   ``joint `j`: damping -1 is negative or not finite`` (also friction), ``joint `j`: lock position NaN is not
 //!   finite``;
-//! - ``link `x`: mass -1 is negative or not finite``, ``link `x`: the inertia tensor has a non-finite entry``,
-//!   ``link `x`: the inertia tensor has a negative principal moment (principal moments -0.4, 0.01, 0.5)``.
+//! - the physical check of every link's inertial data, shared with the TOML format (`validate.rs`): ``link `x`: the
+//!   mass must be a finite number ≥ 0 kg, got -1``, ``link `x`: every inertia tensor entry must be finite, got …``,
+//!   ``link `x`: the inertia tensor about the centre of mass has a negative principal moment: principal moments
+//!   (-0.4, 0.01, 0.5); a physical body has none``.
 //!
 //! Warnings ([`Warning`]):
-//! - ``link `x`: mass 0 with a nonzero inertia (principal moments 0, 0, 0.35): accepted as published``;
-//! - ``link `x`: principal moments 0.0125, 0.066, 0.086 violate the triangle inequality (0.0125 + 0.066 < 0.086):
-//!   accepted as published``;
+//! - ``link `x`: mass 0 with a nonzero inertia (principal moments (0, 0, 0.35)): accepted as published``;
+//! - ``link `x`: principal moments (0.066, 0.086, 0.0125) violate the triangle inequality (0.086 > 0.066 + 0.0125):
+//!   accepted as published`` (the moments in axis order when the tensor is diagonal);
+//! - ``link `x`: principal moment -1e-12 kg m² is negative by less than 1e-9 kg m² (principal moments …): taken as
+//!   rounding, accepted as published``;
 //! - ``joint `j`: no position range in the file (lower 0, upper 0): ±π rad used as sampling range``;
 //! - ``joint `j` mimics joint `k`: imported as an independent joint``;
 //! - ``joint `j` (off the chain, on link `hand`): locked at q = 0.01 (0 clamped into [0.01, 0.04]); link `finger`
@@ -115,6 +119,7 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::f64::consts::PI;
 
 use super::urdf_prefilter;
+use super::validate::{InertiaFault, read_link_inertia};
 use super::{
     DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot, StandardInertia,
     Transform, Warning,
@@ -227,7 +232,9 @@ fn snap_published_numbers(urdf: &mut urdf_rs::Robot) -> Vec<String> {
     let pose = |p: &mut urdf_rs::Pose, place: &str, changed: &mut Vec<String>| {
         for (k, angle) in p.rpy.0.iter_mut().enumerate() {
             if let Some(exact) = snap_angle(*angle).filter(|e| e != angle) {
-                changed.push(format!("{place} rpy[{k}] {angle} → {}", quarter_turns(exact)));
+                // As written where it is near a quarter turn; a tiny angle with its exponent.
+                let shown = if angle.abs() < 1e-4 { format!("{angle:e}") } else { format!("{angle}") };
+                changed.push(format!("{place} rpy[{k}] {shown} → {}", quarter_turns(exact)));
                 *angle = exact;
             }
         }
@@ -700,40 +707,17 @@ impl Import<'_, '_> {
         let name = &l.name;
         let inertial = &l.inertial;
         let mass = inertial.mass.value;
-        if !(mass.is_finite() && mass >= 0.0) {
-            return Err(self.err(format!("link `{name}`: mass {mass} is negative or not finite")));
-        }
         let i = &inertial.inertia;
         let tensor = [[i.ixx, i.ixy, i.ixz], [i.ixy, i.iyy, i.iyz], [i.ixz, i.iyz, i.izz]];
-        if tensor.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(self.err(format!("link `{name}`: the inertia tensor has a non-finite entry")));
-        }
-        let moments = principal_moments(&tensor).ok_or_else(|| {
-            self.err(format!(
-                "link \"{name}\": <inertial><inertia>: the principal moments cannot be computed: the entries are too \
-                 large"
-            ))
-        })?;
-        let scale: f64 = moments.iter().map(|m| m.abs()).sum();
-        // Rounding tolerance of the eigenvalue computation (and of published data given to a few digits).
-        let tol = 1e-9 * scale;
-        let shown = format!("{}, {}, {}", moments[0], moments[1], moments[2]);
-        if moments[0] < -tol {
-            return Err(self.err(format!(
-                "link `{name}`: the inertia tensor has a negative principal moment (principal moments {shown})"
-            )));
-        }
-        if mass == 0.0 && scale > 0.0 {
-            self.warn(format!(
-                "link `{name}`: mass 0 with a nonzero inertia (principal moments {shown}): accepted as published"
-            ));
-        }
-        if moments[0] + moments[1] < moments[2] - tol {
-            self.warn(format!(
-                "link `{name}`: principal moments {shown} violate the triangle inequality ({} + {} < {}): \
-                 accepted as published",
-                moments[0], moments[1], moments[2]
-            ));
+        match read_link_inertia(mass, tensor) {
+            Ok(remarks) => {
+                for remark in remarks {
+                    self.warn(format!("link `{name}`: {remark}"));
+                }
+            }
+            Err(InertiaFault::Mass(m) | InertiaFault::Tensor(m)) => {
+                return Err(self.err(format!("link `{name}`: {m}")));
+            }
         }
         let frame = pose(&inertial.origin);
         let standard =
@@ -754,17 +738,4 @@ impl Import<'_, '_> {
             self.warn(format!("lock position for `{name}`: no such locked off-chain joint: ignored"));
         }
     }
-}
-
-/// The eigenvalues of a symmetric 3×3 tensor, ascending; `None` when the solver does not converge or overflows
-/// (entries near the largest double): an iteration cap, because an unbounded solve on such input need not end.
-fn principal_moments(t: &[[f64; 3]; 3]) -> Option<[f64; 3]> {
-    let m = nalgebra::Matrix3::from_fn(|r, c| t[r][c]);
-    let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 1000)?.eigenvalues;
-    let mut v = [e[0], e[1], e[2]];
-    if v.iter().any(|x| !x.is_finite()) {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    Some(v)
 }

@@ -1,9 +1,11 @@
 //! Physical checks of a description: errors for impossible values, warnings for values that are inconsistent but
 //! common in published data.
 //!
-//! Errors: a negative or non-finite mass, an inertia tensor about the centre of mass with a negative eigenvalue.
-//! Warnings (accepted as published): principal moments that violate the triangle inequality, a massless link with a
-//! nonzero inertia, a nonzero drive value for a term the model does not carry.
+//! Errors: a negative or non-finite mass, an inertia tensor about the centre of mass with a negative principal moment.
+//! Warnings (accepted as published): a negative principal moment within rounding, principal moments that violate the
+//! triangle inequality, a massless link with a nonzero inertia, a nonzero drive value for a term the model does not
+//! carry. [`read_link_inertia`] is the one check of a link's inertial data; the TOML and URDF readers word its
+//! findings for their places.
 
 use nalgebra::{Matrix3, SymmetricEigen};
 
@@ -57,44 +59,60 @@ impl LinkContext<'_> {
     }
 }
 
-/// Checks the inertial data of one link: `mass` (kg) and the inertia tensor `inertia_com` about the centre of mass in
-/// link-frame axes (about the link-frame origin for a massless link).
+/// Why a link's inertial data is refused, worded without the link's name (each format names the place).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum InertiaFault {
+    /// The mass is negative or not finite.
+    Mass(String),
+    /// The inertia tensor is not that of a physical body, or cannot be read.
+    Tensor(String),
+}
+
+/// The physical check of a link's inertial data, shared by every description format: `mass` (kg) and the inertia
+/// tensor `inertia_com` about the centre of mass in link-frame axes (about the link-frame origin for a massless
+/// link). Returns what is odd but accepted, each a sentence for a warning worded without the link's name.
 ///
-/// Errors (field `link.mass`, `link.inertia`): a negative or non-finite mass or tensor entry; a negative eigenvalue
-/// below `-1e-9 · max(1, trace)`. Warnings: principal moments violating the triangle inequality, a massless link with
-/// a nonzero tensor — both common in published tables and harmless to the model.
-pub fn check_link_inertia(
-    ctx: &LinkContext<'_>,
-    mass: f64,
-    inertia_com: [[f64; 3]; 3],
-) -> Result<Vec<Warning>, DescriptionError> {
+/// Refused: a negative or non-finite mass or tensor entry, a tensor whose principal moments cannot be computed, a
+/// negative principal moment beyond `1e-9 · max(1 kg m², Σ|moments|)`. Accepted with a remark: a negative moment
+/// within that bound but beyond the rounding of the tensor's own scale (`1e-9 · Σ|moments|`; published tensors of
+/// massless-looking links carry noise such as `ixz = 1.35525e-20`), principal moments violating the triangle
+/// inequality, a massless link with a nonzero tensor — common in published tables and harmless to the model.
+pub(crate) fn read_link_inertia(mass: f64, inertia_com: [[f64; 3]; 3]) -> Result<Vec<String>, InertiaFault> {
     if !mass.is_finite() || mass < 0.0 {
-        return Err(ctx.invalid("link.mass", format!("the mass must be a finite number ≥ 0 kg, got {mass}")));
+        return Err(InertiaFault::Mass(format!("the mass must be a finite number ≥ 0 kg, got {mass}")));
     }
     if inertia_com.iter().flatten().any(|x| !x.is_finite()) {
-        return Err(ctx.invalid("link.inertia", format!("every tensor entry must be finite, got {inertia_com:?}")));
+        return Err(InertiaFault::Tensor(format!("every inertia tensor entry must be finite, got {inertia_com:?}")));
     }
     let trace = inertia_com[0][0] + inertia_com[1][1] + inertia_com[2][2];
-    if !trace.is_finite() {
-        return Err(ctx.invalid("link.inertia", format!("the tensor entries {inertia_com:?} are too large")));
+    let size: f64 = inertia_com.iter().flatten().map(|x| x.abs()).sum();
+    if !trace.is_finite() || !size.is_finite() {
+        return Err(InertiaFault::Tensor(format!("the inertia tensor entries {inertia_com:?} are too large")));
     }
-    let scale = trace.abs().max(1.0);
-    let moments = principal_moments(&inertia_com, scale).ok_or_else(|| {
-        ctx.invalid("link.inertia", format!("the eigenvalues of the tensor {inertia_com:?} cannot be computed"))
+    let moments = principal_moments(&inertia_com, trace.abs().max(1.0)).ok_or_else(|| {
+        InertiaFault::Tensor(format!(
+            "the principal moments of the inertia tensor {inertia_com:?} cannot be computed: its entries are too large"
+        ))
     })?;
+    let own: f64 = moments.iter().map(|m| m.abs()).sum();
     let lowest = moments.iter().copied().fold(f64::INFINITY, f64::min);
-    if lowest < -1e-9 * scale {
-        return Err(ctx.invalid(
-            "link.inertia",
-            format!(
-                "the inertia tensor about the centre of mass has a negative eigenvalue: eigenvalues {}; a physical \
-                 body has a positive semi-definite tensor",
-                triple(&moments)
-            ),
+    if lowest < -1e-9 * own.max(1.0) {
+        return Err(InertiaFault::Tensor(format!(
+            "the inertia tensor about the centre of mass has a negative principal moment: principal moments {}; a \
+             physical body has none",
+            triple(&moments)
+        )));
+    }
+    let mut remarks = Vec::new();
+    if lowest < -1e-9 * own {
+        remarks.push(format!(
+            "principal moment {} kg m² is negative by less than 1e-9 kg m² (principal moments {}): taken as rounding, \
+             accepted as published",
+            num(lowest),
+            triple(&moments)
         ));
     }
-    let mut warnings = Vec::new();
-    let tol = 1e-9 * scale;
+    let tol = 1e-9 * trace.abs().max(1.0);
     for k in 0..3 {
         // The other two in axis order.
         let (o1, o2) = match k {
@@ -103,24 +121,38 @@ pub fn check_link_inertia(
             _ => (moments[0], moments[1]),
         };
         if moments[k] > o1 + o2 + tol {
-            warnings.push(ctx.warning(format!(
+            remarks.push(format!(
                 "principal moments {} violate the triangle inequality ({} > {} + {}): accepted as published",
                 triple(&moments),
                 num(moments[k]),
                 num(o1),
                 num(o2)
-            )));
+            ));
             // At most one moment can exceed the sum of the other two when all are ≥ 0.
             break;
         }
     }
     if mass == 0.0 && inertia_com.iter().flatten().any(|&x| x != 0.0) {
-        warnings.push(ctx.warning(format!(
+        remarks.push(format!(
             "mass 0 with a nonzero inertia (principal moments {}): accepted as published",
             triple(&moments)
-        )));
+        ));
     }
-    Ok(warnings)
+    Ok(remarks)
+}
+
+/// Checks the inertial data of one link of a TOML description ([`read_link_inertia`]): errors name the field
+/// (`link.mass`, `link.inertia`), warnings the joint and link.
+pub fn check_link_inertia(
+    ctx: &LinkContext<'_>,
+    mass: f64,
+    inertia_com: [[f64; 3]; 3],
+) -> Result<Vec<Warning>, DescriptionError> {
+    match read_link_inertia(mass, inertia_com) {
+        Ok(remarks) => Ok(remarks.into_iter().map(|r| ctx.warning(r)).collect()),
+        Err(InertiaFault::Mass(m)) => Err(ctx.invalid("link.mass", m)),
+        Err(InertiaFault::Tensor(m)) => Err(ctx.invalid("link.inertia", m)),
+    }
 }
 
 /// Warnings for drive values the model ignores: a joint with a nonzero armature, viscous, Coulomb or offset value
@@ -172,12 +204,13 @@ fn principal_moments(i: &[[f64; 3]; 3], scale: f64) -> Option<[f64; 3]> {
     Some(e)
 }
 
-/// A number for a message: 6 significant digits, shortest form (`0.35`, `0`, `1.2e-7`).
+/// A number for a message: 6 significant digits, shortest form (`0.35`, `0`), with an exponent below 1e-4 or from
+/// 1e7 in magnitude (`1.2e-7`).
 fn num(x: f64) -> String {
     let rounded: f64 = format!("{x:.5e}").parse().unwrap_or(x);
     // −0 reads as a sign error in a message.
     let rounded = if rounded == 0.0 { 0.0 } else { rounded };
-    format!("{rounded}")
+    if rounded != 0.0 && !(1e-4..1e7).contains(&rounded.abs()) { format!("{rounded:e}") } else { format!("{rounded}") }
 }
 
 fn triple(v: &[f64; 3]) -> String {
@@ -222,7 +255,7 @@ mod tests {
     fn negative_eigenvalue_of_a_full_tensor_is_an_error() {
         // Eigenvalues of [[1, 2], [2, 1]] are 3 and −1.
         let i = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-        let err = check_link_inertia(&CTX, 1.0, i).expect_err("negative eigenvalue");
+        let err = check_link_inertia(&CTX, 1.0, i).expect_err("negative principal moment");
         let text = err.to_string();
         assert!(text.contains("link.inertia") && text.contains("(-1, 1, 3)"), "got {text}");
     }
@@ -234,6 +267,26 @@ mod tests {
             let i = [[x, x, 0.0], [x, x, x], [0.0, x, x]];
             assert!(check_link_inertia(&CTX, 1.0, i).is_err(), "{x}");
         }
+    }
+
+    #[test]
+    fn noise_on_a_zero_tensor_reads_as_the_zero_tensor() {
+        // As published in the iCub URDF of example-robot-data (link `l_ankle_2`): eigenvalues ±1.36e-20 and 0.
+        let i = [[0.0, 0.0, 1.35525e-20], [0.0, 0.0, 0.0], [1.35525e-20, 0.0, 0.0]];
+        assert_eq!(check_link_inertia(&CTX, 0.2675, i), Ok(vec![]));
+    }
+
+    #[test]
+    fn a_negative_moment_within_1e_9_is_a_warning_beyond_it_an_error() {
+        let w = check_link_inertia(&CTX, 1.0, diag(-1e-10, 0.02, 0.02)).expect("accepted");
+        assert_eq!(w.len(), 1, "got {w:?}");
+        assert!(
+            w[0].message.contains("principal moment -1e-10 kg m² is negative by less than 1e-9"),
+            "{}",
+            w[0].message
+        );
+        let err = check_link_inertia(&CTX, 1.0, diag(-2e-9, 0.02, 0.02)).expect_err("beyond 1e-9 kg m²");
+        assert!(err.to_string().contains("negative principal moment"), "{err}");
     }
 
     #[test]
