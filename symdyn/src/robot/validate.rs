@@ -61,7 +61,7 @@ impl LinkContext<'_> {
 
 /// Why a link's inertial data is refused, worded without the link's name (each format names the place).
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum InertiaFault {
+pub enum InertiaFault {
     /// The mass is negative or not finite.
     Mass(String),
     /// The inertia tensor is not that of a physical body, or cannot be read.
@@ -77,7 +77,7 @@ pub(crate) enum InertiaFault {
 /// within that bound but beyond the rounding of the tensor's own scale (`1e-9 · Σ|moments|`; published tensors of
 /// massless-looking links carry noise such as `ixz = 1.35525e-20`), principal moments violating the triangle
 /// inequality, a massless link with a nonzero tensor — common in published tables and harmless to the model.
-pub(crate) fn read_link_inertia(mass: f64, inertia_com: [[f64; 3]; 3]) -> Result<Vec<String>, InertiaFault> {
+pub fn read_link_inertia(mass: f64, inertia_com: [[f64; 3]; 3]) -> Result<Vec<String>, InertiaFault> {
     if !mass.is_finite() || mass < 0.0 {
         return Err(InertiaFault::Mass(format!("the mass must be a finite number ≥ 0 kg, got {mass}")));
     }
