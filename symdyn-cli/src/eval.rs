@@ -104,6 +104,19 @@ fn run_generated(
         .evaluate_all(q, qd, qdd, tau)
         .with_context(|| format!("cannot evaluate the generated functions of `{}`", robot.name))?;
     if let Some((function, k, x)) = evaluation.first_non_finite() {
+        // A joint that moves no inertia: the solve with H, not the inputs, fails.
+        if let Some(j) = evaluation.joint_without_inertia()
+            && function.starts_with("forward_dynamics")
+        {
+            anyhow::bail!(
+                "{function} is not finite ({x}) at this state: the mass matrix H(q) is singular, its diagonal entry \
+                 for joint {} (`{}`) is 0 (the joint moves no inertia), so no accelerations answer the torques; the \
+                 inverse dynamics, H, C, D and the regressor are defined (`symdyn eval` without --generated prints \
+                 them)",
+                j + 1,
+                robot.joints[j].name
+            );
+        }
         anyhow::bail!(
             "{function}, entry {k} (row-major, from 0) is not finite ({x}, an overflow) at this state: the values of \
              --q, --qd, --qdd, --tau or of the description are too large"

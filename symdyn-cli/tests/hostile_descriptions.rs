@@ -57,6 +57,12 @@ fn urdf(from: &str, to: &str) -> String {
     with(ARM, from, to)
 }
 
+/// The inertial data of `l2` in [`ARM`], and that of a placeholder link with none.
+const MASSIVE_L2: &str = r#"<mass value="1.0"/>
+      <inertia ixx="0.005" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/>"#;
+const MASSLESS_L2: &str = r#"<mass value="0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>"#;
+
 /// `eval` of a two-joint robot at a small state.
 const EVAL2: [&str; 6] = ["--q", "0.1,0.2", "--qd", "0.3,-0.1", "--qdd", "0,1"];
 
@@ -331,6 +337,14 @@ fn urdf_cases() -> Vec<Case> {
             .file("a.urdf", urdf("<mass value=\"1.0\"/>", "<mass value=\"-1\"/>"))
             .args(&eval_args("{dir}/a.urdf", &EVAL2))
             .fails(&["link `l2`", "the mass must be a finite number ≥ 0 kg, got -1"]),
+        Case::new("gen: a last link with no mass and no inertia (a placeholder finger)")
+            .file("a.urdf", urdf(MASSIVE_L2, MASSLESS_L2))
+            .args(&["gen", "{dir}/a.urdf", "--stats"])
+            .warns(&["joint 2 (`elbow`) moves no inertia", "`l2`", "the mass matrix is singular"]),
+        Case::new("eval --generated: the forward dynamics of a joint that moves no inertia")
+            .file("a.urdf", urdf(MASSIVE_L2, MASSLESS_L2))
+            .args(&["eval", "{dir}/a.urdf", "--q", "0.1,0.2", "--qd", "0.3,-0.1", "--qdd", "0,1", "--generated"])
+            .fails(&["forward_dynamics", "H(q) is singular", "joint 2 (`elbow`)", "moves no inertia"]),
         Case::new("graph: a zero-length axis")
             .file("a.urdf", urdf("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>"))
             .args(&["graph", "{dir}/a.urdf"])

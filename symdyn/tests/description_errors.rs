@@ -441,3 +441,30 @@ fn panda_loads_without_warnings() {
     assert_eq!(robot.joints[4].limits.velocity, 2.61);
     assert!(!robot.drive_terms.offset);
 }
+
+/// A link with no mass and no inertia at the end of the chain leaves its joint moving nothing: the mass matrix is
+/// singular there, which the load says, naming the joint; the joint's armature (a drive term of the model) makes
+/// the row nonzero again, and then nothing is said.
+#[test]
+fn a_joint_that_moves_no_inertia_is_a_warning_naming_it() {
+    let massless = "mass = 0.0\ncom = [0.0, 0.0, 0.0]\ninertia = { about = \"com\", xx = 0.0, yy = 0.0, zz = 0.0 }";
+    let (robot, warnings) = load(&two_joints("", &elbow("", massless, ""))).expect("loads");
+    let said: Vec<&str> =
+        warnings.iter().filter(|w| w.message.contains("moves no inertia")).map(|w| &*w.message).collect();
+    assert_eq!(said.len(), 1, "{warnings:?}");
+    assert!(said[0].starts_with("joint 2 (`elbow`) moves no inertia"), "{}", said[0]);
+    assert!(said[0].contains("the mass matrix is singular"), "{}", said[0]);
+    // And it is: the second row of H is zero.
+    let h = symdyn::dynamics::rnea::mass_matrix(&robot, &[0.3, -0.2]).expect("H");
+    assert_eq!((h[(1, 0)], h[(1, 1)]), (0.0, 0.0));
+    let with_armature = load(&two_joints("", &elbow("", massless, "armature = 0.01"))).expect("loads").1;
+    assert!(with_armature.iter().all(|w| !w.message.contains("moves no inertia")), "{with_armature:?}");
+    // A massless link before a massive one moves the massive one: nothing to say.
+    let first_massless = two_joints("", &elbow("", "", "")).replacen("mass = 1.0", "mass = 0.0", 1).replacen(
+        "inertia = { about = \"com\", xx = 0.01, yy = 0.01, zz = 0.005 }",
+        "inertia = { about = \"com\", xx = 0.0, yy = 0.0, zz = 0.0 }",
+        1,
+    );
+    let warnings = load(&first_massless).expect("loads").1;
+    assert!(warnings.iter().all(|w| !w.message.contains("moves no inertia")), "{warnings:?}");
+}

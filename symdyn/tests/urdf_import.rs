@@ -480,7 +480,9 @@ fn assert_frame(got: &Transform, want: &Isometry3<f64>, what: &str) {
 #[test]
 fn general_axes_and_rpy_origins() {
     let (robot, warnings) = import(SKEW, &UrdfOptions::default());
-    assert!(warnings.is_empty(), "{:#?}", messages(&warnings));
+    // A kinematic fixture: its links carry no inertial data, which is all the load has to say.
+    let msgs = messages(&warnings);
+    assert!(msgs.len() == 1 && msgs[0].starts_with("joints 1 (`j1`), 2 (`j2`) move no inertia"), "{msgs:#?}");
     assert_eq!(robot.dof(), 2);
     assert_eq!(robot.joints[1].kind, JointKind::Prismatic);
     let s = 0.5f64.sqrt();
@@ -519,6 +521,10 @@ fn missing_limits_use_sampling_ranges() {
         [
             "joint `turn`: no position range in the file (lower 0, upper 0): ±π rad used as sampling range",
             "joint `slide`: no position range in the file (lower 0, upper 0): ±1 m used as sampling range",
+            "joints 1 (`turn`), 2 (`slide`) move no inertia: the links from `l1` on (`l1`, `l2`) have no mass and no \
+             inertia and the joints no armature, so the mass matrix is singular (zero row and column) and the forward \
+             dynamics is undefined (the inverse dynamics, H, C, D and the regressor are not affected); end the chain \
+             before them (a URDF's --tip) or give the links their inertial data",
         ]
     );
     // URDF 1.2: omitted bounds are infinite, an omitted velocity too; acceleration is read.

@@ -217,6 +217,16 @@ impl Evaluation {
             value.flat().into_iter().enumerate().find(|(_, x)| !x.is_finite()).map(|(k, x)| (name.as_str(), k, x))
         })
     }
+
+    /// The first joint (from 0) whose diagonal entry of the mass matrix is zero: a joint that moves no inertia
+    /// (its link and those after it massless, no armature), for which `H` is singular and the forward dynamics
+    /// undefined. `None` when every diagonal entry is nonzero, or the mass matrix was not evaluated.
+    pub fn joint_without_inertia(&self) -> Option<usize> {
+        match self.functions.get("mass_matrix") {
+            Some(Value::Matrix(h)) => h.iter().enumerate().position(|(j, row)| row.get(j) == Some(&0.0)),
+            _ => None,
+        }
+    }
 }
 
 impl Built {

@@ -377,6 +377,7 @@ fn build(spec: &RobotSpec, file: &str) -> Result<(Robot, Vec<Warning>), Descript
     };
     let robot = Robot { name: spec.name.clone(), joints, gravity, drive_terms, tool };
     warnings.extend(validate::drive_term_warnings(&robot, file));
+    warnings.extend(validate::motionless_joint_warnings(&robot, file));
     Ok((robot, warnings))
 }
 

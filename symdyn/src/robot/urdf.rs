@@ -119,7 +119,7 @@ use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::f64::consts::PI;
 
 use super::urdf_prefilter;
-use super::validate::{InertiaFault, read_link_inertia};
+use super::validate::{InertiaFault, motionless_joint_warnings, read_link_inertia};
 use super::{
     DescriptionError, Drive, DriveTerms, Geom, Joint, JointGeometry, JointKind, Limits, Robot, StandardInertia,
     Transform, Warning,
@@ -205,6 +205,7 @@ pub fn from_urdf_str(
         drive_terms: DriveTerms::DEFAULT,
         tool,
     };
+    import.warnings.extend(motionless_joint_warnings(&robot, origin));
     Ok((robot, import.warnings))
 }
 

@@ -185,6 +185,37 @@ pub fn drive_term_warnings(robot: &Robot, file: &str) -> Vec<Warning> {
     warnings
 }
 
+/// A warning for the joints that move no inertia: joint `j` whose link and every link after it have no mass and no
+/// inertia (all ten standard parameters zero) and which has no armature in the model. Its row and column of the
+/// mass matrix are zero at every configuration, so `H` is singular and the forward dynamics (and whatever solves
+/// with `H`) is undefined; the inverse dynamics, `H`, `C`, the gravity torques and the regressor are not affected.
+/// Published URDFs carry such joints in placeholder fingers (`mass 0`, a zero tensor).
+pub fn motionless_joint_warnings(robot: &Robot, file: &str) -> Vec<Warning> {
+    let moves_inertia = |j: usize| {
+        let armature = robot.drive_terms.armature && robot.joints[j].drive.armature != 0.0;
+        armature || robot.joints[j..].iter().any(|k| k.inertia.0.iter().any(|&p| p != 0.0))
+    };
+    let still: Vec<usize> = (0..robot.joints.len()).filter(|&j| !moves_inertia(j)).collect();
+    let Some(&first) = still.first() else { return Vec::new() };
+    let names: Vec<String> = still.iter().map(|&j| format!("{} (`{}`)", j + 1, robot.joints[j].name)).collect();
+    let links: Vec<String> = robot.joints[first..].iter().map(|k| format!("`{}`", k.link_name)).collect();
+    vec![Warning {
+        file: file.to_string(),
+        message: format!(
+            "joint{} {} move{} no inertia: the links from `{}` on ({}) have no mass and no inertia{}, so the mass \
+             matrix is singular (zero row and column) and the forward dynamics is undefined (the inverse dynamics, H, \
+             C, D and the regressor are not affected); end the chain before them (a URDF's --tip) or give the links \
+             their inertial data",
+            if still.len() == 1 { "" } else { "s" },
+            names.join(", "),
+            if still.len() == 1 { "s" } else { "" },
+            robot.joints[first].link_name,
+            links.join(", "),
+            if robot.drive_terms.armature { " and the joints no armature" } else { "" },
+        ),
+    }]
+}
+
 /// Principal moments: the diagonal in axis order when the tensor is diagonal (so messages match the published table),
 /// otherwise the eigenvalues in ascending order. `None` when the solver does not converge (entries so large that
 /// they overflow): an iteration cap, because an unbounded solve on such input need not end.
