@@ -149,6 +149,42 @@ fn emps_like_csv_with_renamed_columns_a_voltage_gain_and_irregular_time() {
     assert_eq!(essential.kept.len(), 4, "every EMPS parameter is essential: {essential:?}");
 }
 
+/// A logger that paused: a gap in the time stamps longer than half a period at the cutoff is refused, naming it,
+/// since the uniform grid would fill it with interpolated motion and torques; each side of it alone identifies.
+#[test]
+fn a_gap_in_the_time_stamps_is_refused_not_interpolated() {
+    let rows = |range: std::ops::Range<usize>| -> String {
+        let mut csv = String::from("t,q1,tau1\n");
+        for k in range {
+            let t = k as f64 * 1e-3;
+            let (q, qd, qdd) = emps_motion(t);
+            csv.push_str(&format!("{t},{q},{}\n", emps_force(qd, qdd)));
+        }
+        csv
+    };
+    // Samples 0..6000 and 7000..13000: one second missing after t = 5.999 s.
+    let paused = rows(0..6000) + rows(7000..13000).split_once('\n').map_or("", |(_, body)| body);
+    let record = Record::parse_csv(&paused, "paused.csv", &Columns::standard(1)).expect("parsed");
+    let options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+    let e = identify(&Emps, &record, None, &options).expect_err("a 1 s gap");
+    match &e {
+        IdimError::Gap { from, seconds, .. } => {
+            assert!((from - 5.999).abs() < 1e-9 && (seconds - 1.001).abs() < 1e-9, "{e}");
+        }
+        other => panic!("want a Gap error, got {other}"),
+    }
+    let text = e.to_string();
+    assert!(text.contains("paused.csv") && text.contains("jump by 1.001 s, from 5.999 s"), "{text}");
+    for part in [rows(0..6000), rows(7000..13000)] {
+        let record = Record::parse_csv(&part, "part.csv", &Columns::standard(1)).expect("parsed");
+        let id = identify(&Emps, &record, None, &options).expect("one side of the gap");
+        for (i, want) in EMPS_TRUTH.iter().enumerate() {
+            let got = id.estimate.values[i];
+            assert!((got - want).abs() <= 0.01 * want.abs(), "{}: got {got}, want {want}", id.estimate.names[i]);
+        }
+    }
+}
+
 #[test]
 fn a_nan_cell_is_named_by_line_and_column() {
     let csv = "t,q1,tau1\n0,0,1\n0.001,0.1,nan\n0.002,0.2,1\n";

@@ -23,7 +23,10 @@
 //!
 //! 1. **Uniform grid** ([`Record::uniform`]): steps within 1 % of the median are taken as uniform; otherwise every
 //!    signal is resampled onto the median step by piecewise-cubic Hermite interpolation (the measured velocities
-//!    are the slopes of the positions when given).
+//!    are the slopes of the positions when given). A step longer than half a period at the cutoff (step 2) is a
+//!    gap — a logger that paused, runs joined in one file — that interpolation would fill with motion and torques
+//!    never measured: an error naming it ([`IdimError::Gap`]; the Panda log's steps of up to 8.8 ms lie far below
+//!    the 156 ms its 3.2 Hz cutoff allows).
 //! 2. **Cutoff** ([`cutoff`], [`CutoffRule`]): unless given, the low-pass cutoff follows the motion. Per joint,
 //!    the Hann-windowed periodogram of the detrended measured velocity (or of the central differences of the
 //!    positions) gives the joint's bandwidth: the frequency below which 99.9 % of the power lies, counting only
@@ -134,7 +137,7 @@ pub use excitation::{Excitation, ExcitationOptions, FourierTrajectory, design_ex
 pub use payload::{Payload, PayloadIdentification, PayloadOptions, identify_payload};
 pub use pipeline::{ConsistencyReport, Identification, IdentifyOptions, identify, prepare, prepare_both, simulate};
 pub use preprocess::{Prepared, Preprocess, Preprocessing, Samples};
-pub use record::{Columns, Record, Uniform, Velocities};
+pub use record::{Columns, LongestStep, Record, Uniform, Velocities};
 pub use regressor::{FrictionKind, FrictionTerms, Layout, Observation};
 pub use validation::{Validation, validate};
 
@@ -143,6 +146,20 @@ use crate::data::DataError;
 /// `1 sample (data row) is` / `N samples (data rows) are`.
 fn samples_text(samples: usize) -> String {
     if samples == 1 { "1 sample (data row) is".into() } else { format!("{samples} samples (data rows) are") }
+}
+
+/// `x` to 4 significant digits, as short as it reads (`2.112`, `0.00099`).
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let scale = 10f64.powi(3 - x.abs().log10().floor() as i32);
+    format!("{}", (x * scale).round() / scale)
+}
+
+/// A time stamp to the microsecond, as short as it reads (`5.999`, not `5.9990000000000006`).
+fn microseconds(t: f64) -> String {
+    format!("{}", (t * 1e6).round() / 1e6)
 }
 
 /// What went wrong in an identification, naming the data source, the row, the column, the joint or the parameters.
@@ -240,6 +257,28 @@ pub enum IdimError {
         columns: Vec<String>,
         /// The robot's joints.
         joints: usize,
+    },
+    /// The time stamps have a gap too long to interpolate across.
+    #[error(
+        "{input}: the time stamps jump by {} s, from {} s to {} s (the sampling step is {} s); a gap longer \
+         than {limit:.3} s (half a period at the {cutoff:.3} Hz cutoff) cannot be filled by interpolation without \
+         inventing motion and torques: split the file at the gap into runs (one for --data, one for --validate), or \
+         lower the cutoff (--cutoff)",
+        significant(*seconds), microseconds(*from), microseconds(from + seconds), significant(*step)
+    )]
+    Gap {
+        /// The data source.
+        input: String,
+        /// The time stamp before the gap (s).
+        from: f64,
+        /// The gap (s).
+        seconds: f64,
+        /// The sampling step of the grid (s).
+        step: f64,
+        /// The longest step accepted (s).
+        limit: f64,
+        /// The low-pass cutoff (Hz).
+        cutoff: f64,
     },
     /// Not enough samples.
     #[error("{input}: {} too few for {reason}: at least {needed} are needed", samples_text(*samples))]

@@ -161,6 +161,19 @@ impl Preprocess {
         }
         let rate = record.rate();
         let cutoff = choice.cutoff;
+        // A gap in the time stamps longer than half a period at the cutoff would be filled by the grid's
+        // interpolation with motion and torques that were never measured, yet pass the filter.
+        let gap = record.longest_step;
+        if gap.seconds > 0.5 / cutoff {
+            return Err(IdimError::Gap {
+                input: record.source.clone(),
+                from: gap.from,
+                seconds: gap.seconds,
+                step: record.step,
+                limit: 0.5 / cutoff,
+                cutoff,
+            });
+        }
         let (decimation, edge) = self.resolve(rate, cutoff)?;
         let filter = Butterworth::low_pass(self.order, cutoff, rate)?;
         let n = record.len();

@@ -313,6 +313,12 @@ impl Record {
             });
         }
         let mut steps: Vec<f64> = self.time.windows(2).map(|w| w[1] - w[0]).collect();
+        let longest_step = steps
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(k, &s)| LongestStep { from: self.time[k], seconds: s })
+            .expect("at least MIN_SAMPLES samples");
         steps.sort_by(f64::total_cmp);
         let median = steps[steps.len() / 2];
         let uniform = steps.iter().all(|s| (s - median).abs() <= 0.01 * median);
@@ -326,6 +332,7 @@ impl Record {
                 tau: self.tau.clone(),
                 resampled: false,
                 irregular_steps: 0,
+                longest_step,
             });
         }
         let irregular_steps = self.time.windows(2).filter(|w| ((w[1] - w[0]) - median).abs() > 0.01 * median).count();
@@ -358,6 +365,7 @@ impl Record {
             tau,
             resampled: true,
             irregular_steps,
+            longest_step,
         })
     }
 }
@@ -406,6 +414,18 @@ pub struct Uniform {
     pub resampled: bool,
     /// How many steps of the original time stamps were more than 1 % off the median step.
     pub irregular_steps: usize,
+    /// The longest step of the original time stamps: a gap, when it is long against the motion, that the grid
+    /// would fill by interpolation ([`crate::idim::Preprocess::run_with`] refuses it).
+    pub longest_step: LongestStep,
+}
+
+/// The longest step between two time stamps of a record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LongestStep {
+    /// The time stamp it starts from (s): a place in the file whatever part of it the record is.
+    pub from: f64,
+    /// Its length (s).
+    pub seconds: f64,
 }
 
 impl Uniform {
