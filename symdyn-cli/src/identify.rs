@@ -14,7 +14,8 @@ use serde::Serialize;
 use symdyn_ident::idim::payload::PAYLOAD_PARAMETERS;
 use symdyn_ident::idim::{
     Columns, ConsistencyOptions, CutoffReason, CutoffRule, Estimate, EstimateOptions, FrictionTerms, IdentifyOptions,
-    PayloadOptions, Preprocess, Preprocessing, Record, Validation, Velocities, Weighting, identify, identify_payload,
+    PayloadOptions, Preprocess, Preprocessing, Record, Validation, Velocities, Weighting, identify_payload,
+    identify_runs,
 };
 use symdyn_model::RobotModel;
 
@@ -57,11 +58,13 @@ pub struct IdentifyArgs {
     /// The robot: a built-in robot with a compiled model (`symdyn identify --help` lists them).
     #[arg(value_name = "ROBOT", long_help = format!("A built-in robot with a compiled model: {}", models::compiled_list()))]
     pub robot: String,
-    /// The measured run (CSV; see below for the columns).
-    #[arg(long, value_name = "FILE.csv")]
-    pub data: PathBuf,
-    /// A second run (same columns) on which the torque prediction is validated; the whole --data run is then used
-    /// for the estimation.
+    /// The measured run (CSV; see below for the columns). May be repeated: several runs (the trajectories of a
+    /// campaign, or a log split at its gaps) are estimated together, each filtered on its own with one cutoff;
+    /// without --validate the held-out part is the end of the last.
+    #[arg(long, value_name = "FILE.csv", required = true)]
+    pub data: Vec<PathBuf>,
+    /// A second run (same columns) on which the torque prediction is validated; the whole --data run(s) are then
+    /// used for the estimation.
     #[arg(long, value_name = "FILE.csv")]
     pub validate: Option<PathBuf>,
     /// Identify a load on the last link instead, the robot's own parameters being the description's.
@@ -160,7 +163,10 @@ pub fn run(args: &IdentifyArgs, out: &mut impl Write) -> Result<()> {
     if let Some(path) = &args.plot {
         crate::plot::check_path(path)?;
     }
-    let mut files = crate::output::Outputs::new().input(&args.data).output("--plot", args.plot.as_deref());
+    let mut files = crate::output::Outputs::new().output("--plot", args.plot.as_deref());
+    for data in &args.data {
+        files = files.input(data);
+    }
     if let Some(validate) = &args.validate {
         files = files.input(validate);
     }
@@ -331,7 +337,14 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let preprocess = preprocess(args)?;
     let fraction = estimation_fraction(args)?;
     let parameters = B + 3 * N;
-    let data = read(&args.data, &columns, args, parameters)?;
+    if args.payload && args.data.len() > 1 {
+        anyhow::bail!(
+            "--payload identifies a load from one run: {} --data files given (pass one, and another as --validate)",
+            args.data.len()
+        );
+    }
+    let runs = args.data.iter().map(|path| read(path, &columns, args, parameters)).collect::<Result<Vec<_>>>()?;
+    let first = &args.data[0];
     let validation = match &args.validate {
         Some(path) => Some(read(path, &columns, args, parameters)?),
         None => None,
@@ -346,14 +359,15 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             "identifying {}{} from {} …",
             model.name(),
             if args.payload { " payload" } else { "" },
-            args.data.display()
+            args.data.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
         );
     }
     let split = match (&validation, fraction) {
         (Some(v), _) => format!("validation on {}", v.source),
         (None, Some(f)) => format!(
-            "estimation on the first {:.0} % of the run, the last {:.0} % held out",
+            "estimation on the first {:.0} % of the {}, the last {:.0} % held out",
             100.0 * f,
+            if runs.len() > 1 { "last run (and the earlier runs whole)" } else { "run" },
             100.0 * (1.0 - f)
         ),
         (None, None) => "estimation on the whole run, no validation".into(),
@@ -367,9 +381,9 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             estimation_fraction: fraction,
         };
         let spinner = crate::format::spinner(&format!("identifying a payload of {}", model.name()), args.json);
-        let id = identify_payload(model, &data, validation.as_ref(), &options);
+        let id = identify_payload(model, &runs[0], validation.as_ref(), &options);
         spinner.finish_and_clear();
-        let id = id.map_err(|e| in_file(e, &args.data, format!("cannot identify a payload of {}", model.name())))?;
+        let id = id.map_err(|e| in_file(e, first, format!("cannot identify a payload of {}", model.name())))?;
         if !args.json {
             crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
         }
@@ -391,7 +405,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             model.name(),
             id.payload.link
         )?;
-        write_data(out, &data, &id.preprocessing, model.joint_names().as_slice(), &split)?;
+        write_data(out, &runs, &id.preprocessing, model.joint_names().as_slice(), &split)?;
         let seen: Vec<&str> =
             PAYLOAD_PARAMETERS.iter().zip(&id.payload.identifiable).filter(|(_, b)| **b).map(|(n, _)| *n).collect();
         let unseen: Vec<&str> =
@@ -449,9 +463,9 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
         consistency: Some(ConsistencyOptions::default()),
     };
     let spinner = crate::format::spinner(&format!("identifying {}", model.name()), args.json);
-    let id = identify(model, &data, validation.as_ref(), &options);
+    let id = identify_runs(model, &runs, validation.as_ref(), &options);
     spinner.finish_and_clear();
-    let id = id.map_err(|e| in_file(e, &args.data, format!("cannot identify {}", model.name())))?;
+    let id = id.map_err(|e| in_file(e, first, format!("cannot identify {}", model.name())))?;
     if !args.json {
         crate::note!("done in {:.2} s", started.elapsed().as_secs_f64());
     }
@@ -479,7 +493,7 @@ fn run_model<M: RobotModel<N, B>, const N: usize, const B: usize>(
             format!(" + {} friction parameters added ({})", added.len(), added.join(" "))
         }
     )?;
-    write_data(out, &data, &id.preprocessing, model.joint_names().as_slice(), &split)?;
+    write_data(out, &runs, &id.preprocessing, model.joint_names().as_slice(), &split)?;
     writeln!(
         out,
         "estimation: {}; condition number (column-scaled stacked regressor): {}",
@@ -565,17 +579,22 @@ fn note_cutoff(p: &Preprocessing, joints: &[&str]) {
 }
 
 /// The data and preprocessing lines of the report.
-fn write_data(out: &mut impl Write, data: &Record, p: &Preprocessing, joints: &[&str], split: &str) -> Result<()> {
-    let t = &data.time;
-    writeln!(
-        out,
-        "data: {}, {} samples, t = {} … {} s{}",
-        data.source,
-        data.len(),
-        g5(t[0]),
-        g5(t[t.len() - 1]),
-        if p.resampled { format!("; irregular time stamps resampled to {} Hz", g5(p.rate)) } else { String::new() }
-    )?;
+fn write_data(out: &mut impl Write, runs: &[Record], p: &Preprocessing, joints: &[&str], split: &str) -> Result<()> {
+    let run = |data: &Record| {
+        let t = &data.time;
+        format!("{}, {} samples, t = {} … {} s", data.source, data.len(), g5(t[0]), g5(t[t.len() - 1]))
+    };
+    let resampled =
+        if p.resampled { format!("; irregular time stamps resampled to {} Hz", g5(p.rate)) } else { String::new() };
+    match runs {
+        [one] => writeln!(out, "data: {}{resampled}", run(one))?,
+        _ => {
+            writeln!(out, "data: {} runs, each filtered on its own{resampled}", runs.len())?;
+            for r in runs {
+                writeln!(out, "  {}", run(r))?;
+            }
+        }
+    }
     writeln!(
         out,
         "preprocessing: Butterworth order {} at {} Hz forward and backward, {}; {} samples dropped at each end; \

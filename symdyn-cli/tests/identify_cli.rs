@@ -263,3 +263,38 @@ fn the_report_says_which_cutoff_was_chosen_and_why() {
     assert!(text.contains("low-pass cutoff 30 Hz as given"), "{text}");
     assert!(text.contains("Butterworth order 4 at 30 Hz"), "{text}");
 }
+
+/// `--data` repeated: the runs of a log that paused, each filtered on its own and estimated together; the file
+/// with the pause in it is refused, naming the gap; a payload takes one run.
+#[test]
+fn several_runs_and_a_log_with_a_gap() {
+    let dir = TempDir::new("runs");
+    let whole = dir.file("whole.csv");
+    write_emps(&whole, 12000, None);
+    let text = std::fs::read_to_string(&whole).expect("read");
+    let lines: Vec<&str> = text.lines().collect();
+    // Rows 1..=5000 and 6001..=12000: the logger paused for a second.
+    let (first, second, paused) = (dir.file("first.csv"), dir.file("second.csv"), dir.file("paused.csv"));
+    std::fs::write(&first, lines[..=5000].join("\n") + "\n").expect("write");
+    std::fs::write(&second, format!("{}\n{}\n", lines[0], lines[6001..].join("\n"))).expect("write");
+    std::fs::write(&paused, format!("{}\n{}\n", lines[..=5000].join("\n"), lines[6001..].join("\n"))).expect("write");
+    let mut args = vec!["emps", "--data", &first, "--data", &second];
+    args.extend_from_slice(&EMPS_COLUMNS);
+    let json = identify_json(&args);
+    for (name, want) in ["M1", "FV1", "FC1", "FO1"].iter().zip(EMPS_TRUTH) {
+        let (got, _, _) = parameter(&json, name);
+        assert!((got - want).abs() <= 0.01 * want.abs(), "{name}: got {got}, want {want}");
+    }
+    let mut all = vec!["identify"];
+    all.extend_from_slice(&args);
+    let out = symdyn(&all);
+    let report = stdout(&out);
+    assert!(report.contains("data: 2 runs, each filtered on its own"), "{report}");
+    assert!(report.contains("first.csv, 5000 samples") && report.contains("second.csv, 6000 samples"), "{report}");
+    let mut args = vec!["identify", "emps", "--data", &paused];
+    args.extend_from_slice(&EMPS_COLUMNS);
+    assert_fails_with(&symdyn(&args), &["paused.csv", "the time stamps jump by 1.001 s, from 4.999 s to 6 s"]);
+    let mut args = vec!["identify", "emps", "--data", &first, "--data", &second, "--payload"];
+    args.extend_from_slice(&EMPS_COLUMNS);
+    assert_fails_with(&symdyn(&args), &["--payload identifies a load from one run", "2 --data files"]);
+}

@@ -185,6 +185,45 @@ fn a_gap_in_the_time_stamps_is_refused_not_interpolated() {
     }
 }
 
+/// Two runs of a campaign identified together, each filtered on its own: a run at constant speed cannot tell the
+/// mass (no acceleration) nor Coulomb friction from the offset (one sign of the velocity) and alone is refused as
+/// rank deficient; with an accelerating run all four EMPS parameters come back, and the report counts both runs.
+#[test]
+fn several_runs_are_identified_together() {
+    let run = |name: &str, seconds: f64, motion: &dyn Fn(f64) -> (f64, f64, f64)| -> Record {
+        let mut csv = String::from("t,q1,tau1\n");
+        for k in 0..(seconds * 1e3) as usize {
+            let t = 100.0 + k as f64 * 1e-3;
+            let (q, qd, qdd) = motion(t);
+            csv.push_str(&format!("{t},{q},{}\n", emps_force(qd, qdd)));
+        }
+        Record::parse_csv(&csv, name, &Columns::standard(1)).expect("parsed")
+    };
+    let cruise = run("cruise.csv", 4.0, &|t| (0.02 + 0.05 * (t - 100.0), 0.05, 0.0));
+    let swing = run("swing.csv", 12.0, &emps_motion);
+    let options = IdentifyOptions { estimation_fraction: None, ..IdentifyOptions::default() };
+    let alone = identify(&Emps, &cruise, None, &options).expect_err("no acceleration, one sign of the velocity");
+    assert!(matches!(alone, IdimError::RankDeficient { .. }), "{alone}");
+    let id = symdyn_ident::idim::identify_runs(&Emps, &[cruise.clone(), swing.clone()], None, &options)
+        .expect("the runs together");
+    for (i, want) in EMPS_TRUTH.iter().enumerate() {
+        let got = id.estimate.values[i];
+        assert!((got - want).abs() <= 0.01 * want.abs(), "{}: got {got}, want {want}", id.estimate.names[i]);
+    }
+    let one = identify(&Emps, &swing, None, &options).expect("the swing alone");
+    assert_eq!(id.preprocessing.runs, 2);
+    assert!(id.preprocessing.samples > one.preprocessing.samples, "{:?}", id.preprocessing);
+    assert_eq!(id.samples.len(), id.preprocessing.samples);
+    assert_eq!(id.fit.source, "cruise.csv + swing.csv");
+    // The held-out part without a validation run is the end of the last run.
+    let held = symdyn_ident::idim::identify_runs(&Emps, &[cruise, swing], None, &IdentifyOptions::default())
+        .expect("with the default hold-out");
+    let validation = held.validation.expect("held out");
+    assert!(validation.source.starts_with("swing.csv"), "{}", validation.source);
+    let none = symdyn_ident::idim::identify_runs(&Emps, &[], None, &options).expect_err("no run");
+    assert!(none.to_string().contains("no run"), "{none}");
+}
+
 #[test]
 fn a_nan_cell_is_named_by_line_and_column() {
     let csv = "t,q1,tau1\n0,0,1\n0.001,0.1,nan\n0.002,0.2,1\n";

@@ -26,7 +26,8 @@
 //!    are the slopes of the positions when given). A step longer than half a period at the cutoff (step 2) is a
 //!    gap — a logger that paused, runs joined in one file — that interpolation would fill with motion and torques
 //!    never measured: an error naming it ([`IdimError::Gap`]; the Panda log's steps of up to 8.8 ms lie far below
-//!    the 156 ms its 3.2 Hz cutoff allows).
+//!    the 156 ms its 3.2 Hz cutoff allows). Runs are identified together by [`identify_runs`]: each is gridded,
+//!    filtered and decimated on its own, with one cutoff, and their stacked regressors solved as one system.
 //! 2. **Cutoff** ([`cutoff`], [`CutoffRule`]): unless given, the low-pass cutoff follows the motion. Per joint,
 //!    the Hann-windowed periodogram of the detrended measured velocity (or of the central differences of the
 //!    positions) gives the joint's bandwidth: the frequency below which 99.9 % of the power lies, counting only
@@ -135,7 +136,9 @@ pub use cutoff::{CutoffChoice, CutoffReason, CutoffRule, NoiseShape, VelocitySig
 pub use estimate::{EssentialOptions, Estimate, EstimateOptions, Weighting, estimate};
 pub use excitation::{Excitation, ExcitationOptions, FourierTrajectory, design_excitation};
 pub use payload::{Payload, PayloadIdentification, PayloadOptions, identify_payload};
-pub use pipeline::{ConsistencyReport, Identification, IdentifyOptions, identify, prepare, prepare_both, simulate};
+pub use pipeline::{
+    ConsistencyReport, Identification, IdentifyOptions, identify, identify_runs, prepare, prepare_both, simulate,
+};
 pub use preprocess::{Prepared, Preprocess, Preprocessing, Samples};
 pub use record::{Columns, LongestStep, Record, Uniform, Velocities};
 pub use regressor::{FrictionKind, FrictionTerms, Layout, Observation};
@@ -262,8 +265,8 @@ pub enum IdimError {
     #[error(
         "{input}: the time stamps jump by {} s, from {} s to {} s (the sampling step is {} s); a gap longer \
          than {limit:.3} s (half a period at the {cutoff:.3} Hz cutoff) cannot be filled by interpolation without \
-         inventing motion and torques: split the file at the gap into runs (one for --data, one for --validate), or \
-         lower the cutoff (--cutoff)",
+         inventing motion and torques: split the file at the gap into runs, identified together (`identify_runs`, \
+         --data given once per run), or lower the cutoff (--cutoff)",
         significant(*seconds), microseconds(*from), microseconds(from + seconds), significant(*step)
     )]
     Gap {

@@ -10,7 +10,7 @@ use super::estimate::{Estimate, EstimateOptions, estimate};
 use super::preprocess::{Prepared, Preprocess, Preprocessing, Samples};
 use super::record::{Record, Uniform};
 use super::regressor::{FrictionTerms, Layout, Observation};
-use super::validation::{Validation, validate};
+use super::validation::{Validation, merge, validate};
 
 /// Options of [`identify`].
 #[derive(Debug, Clone, PartialEq)]
@@ -129,18 +129,47 @@ pub fn prepare_both<const N: usize>(
 
 /// Identifies the base parameters of `model` and the friction of `options.friction` from `data`; validates on
 /// `validation` or, without it, on the held-out end of `data` (see [`IdentifyOptions::estimation_fraction`]).
+/// [`identify_runs`] with one run.
 pub fn identify<M: RobotModel<N, B>, const N: usize, const B: usize>(
     model: &M,
     data: &Record,
     validation: Option<&Record>,
     options: &IdentifyOptions,
 ) -> Result<Identification<N>, IdimError> {
-    let (estimation, check) = estimation_and_validation(data, validation, options.estimation_fraction)?;
-    let (prepared, other) = prepare_both::<N>(&estimation, check.as_ref(), &options.preprocess)?;
+    identify_runs(model, std::slice::from_ref(data), validation, options)
+}
+
+/// Identifies from several runs together (the excitation trajectories of a campaign, or the parts of a log split
+/// at its gaps): each run is put on its own grid, filtered, differentiated and decimated on its own (its edges
+/// dropped, no filter across two runs), with the one cutoff chosen from the longest run's motion (or given), and
+/// the runs' stacked regressors are solved together. Without a validation record, the held-out part
+/// ([`IdentifyOptions::estimation_fraction`]) is the end of the last run. The fit and the preprocessing report
+/// cover all runs ([`Preprocessing::runs`]).
+pub fn identify_runs<M: RobotModel<N, B>, const N: usize, const B: usize>(
+    model: &M,
+    runs: &[Record],
+    validation: Option<&Record>,
+    options: &IdentifyOptions,
+) -> Result<Identification<N>, IdimError> {
+    let Some((last, earlier)) = runs.split_last() else {
+        return Err(IdimError::InvalidOption { option: "data", message: "no run to identify from".into() });
+    };
+    let (last, check) = estimation_and_validation(last, validation, options.estimation_fraction)?;
+    let grids = earlier.iter().chain(std::iter::once(&last)).map(uniform::<N>).collect::<Result<Vec<_>, _>>()?;
+    let other = check.as_ref().map(uniform::<N>).transpose()?;
+    let longest = grids.iter().max_by_key(|g| g.len()).expect("at least one run");
+    let shortest = grids.iter().chain(other.as_ref()).map(Uniform::len).min().expect("at least one run");
+    let choice = options.preprocess.choose_cutoff(longest, shortest)?;
+    let prepared =
+        grids.iter().map(|g| options.preprocess.run_with::<N>(g, choice.clone())).collect::<Result<Vec<_>, _>>()?;
+    let other = other.map(|o| options.preprocess.run_with::<N>(&o, choice)).transpose()?;
     let layout = Layout::new(model, &options.friction);
-    let obs = Observation::build(model, &layout, &prepared);
+    let mut obs = Observation::build(model, &layout, &prepared[0]);
+    for p in &prepared[1..] {
+        obs.append(&Observation::build(model, &layout, p));
+    }
     let estimate = estimate(&obs, &layout.names, &options.estimate)?;
-    let fit = validate(model, &layout, &estimate.values, &prepared);
+    let fit = merge(prepared.iter().map(|p| validate(model, &layout, &estimate.values, p)).collect());
     // The held-out error at every sample: decimated, it would depend on the samples the decimation keeps.
     let other = other.map(Prepared::every_sample);
     let validation = other.as_ref().map(|other| validate(model, &layout, &estimate.values, other));
@@ -155,8 +184,15 @@ pub fn identify<M: RobotModel<N, B>, const N: usize, const B: usize>(
         }
         None => None,
     };
-    let samples = prepared.samples();
-    Ok(Identification { layout, estimate, preprocessing: prepared.report, samples, fit, validation, consistency })
+    let mut samples = prepared[0].samples();
+    let mut preprocessing = prepared[0].report.clone();
+    for p in &prepared[1..] {
+        samples.append(p.samples());
+        preprocessing.raw_samples += p.report.raw_samples;
+        preprocessing.samples += p.report.samples;
+        preprocessing.runs += 1;
+    }
+    Ok(Identification { layout, estimate, preprocessing, samples, fit, validation, consistency })
 }
 
 /// A noise-free record of `model` following `trajectory`: positions, velocities and the torques of parameters

@@ -66,6 +66,9 @@ pub struct Preprocessing {
     pub raw_samples: usize,
     /// Samples kept.
     pub samples: usize,
+    /// The runs preprocessed (each on its own, with this cutoff); `raw_samples` and `samples` are their sums, the
+    /// rate, the decimation and the edges the first run's.
+    pub runs: usize,
 }
 
 /// The kept samples of positions, velocities, accelerations (filtered) and torques (filtered in parallel).
@@ -92,6 +95,15 @@ impl<const N: usize> Samples<N> {
     /// True when there are no samples.
     pub fn is_empty(&self) -> bool {
         self.time.is_empty()
+    }
+
+    /// `other`'s samples after these: two runs' together.
+    pub fn append(&mut self, mut other: Samples<N>) {
+        self.time.append(&mut other.time);
+        self.q.append(&mut other.q);
+        self.qd.append(&mut other.qd);
+        self.qdd.append(&mut other.qdd);
+        self.tau.append(&mut other.tau);
     }
 }
 
@@ -214,6 +226,7 @@ impl Preprocess {
             measured_velocity: measured,
             raw_samples: n,
             samples: keep.len(),
+            runs: 1,
         };
         Ok(Prepared {
             source: record.source.clone(),

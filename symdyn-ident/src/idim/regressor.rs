@@ -182,6 +182,13 @@ impl Observation {
         self.y.len()
     }
 
+    /// `other`'s rows after these (the same parameters and joints): the system of two runs together.
+    pub fn append(&mut self, other: &Observation) {
+        debug_assert_eq!((self.columns, self.joints), (other.columns, other.joints));
+        self.w.extend_from_slice(&other.w);
+        self.y.extend_from_slice(&other.y);
+    }
+
     /// The number of samples (rows / joints).
     pub fn samples(&self) -> usize {
         self.y.len() / self.joints.max(1)

@@ -39,6 +39,18 @@ pub fn validate<M: RobotModel<N, B>, const N: usize, const B: usize>(
     compare(&prepared.source, &samples.time, &samples.tau, predicted)
 }
 
+/// The validations of several runs as one: their samples one after the other, the errors over all of them.
+pub fn merge<const N: usize>(mut runs: Vec<Validation<N>>) -> Validation<N> {
+    if runs.len() == 1 {
+        return runs.remove(0);
+    }
+    let source = runs.iter().map(|r| r.source.as_str()).collect::<Vec<_>>().join(" + ");
+    let time: Vec<f64> = runs.iter().flat_map(|r| r.time.iter().copied()).collect();
+    let measured: Vec<[f64; N]> = runs.iter().flat_map(|r| r.measured.iter().copied()).collect();
+    let predicted: Vec<[f64; N]> = runs.into_iter().flat_map(|r| r.predicted).collect();
+    compare(&source, &time, &measured, predicted)
+}
+
 /// The errors of `predicted` against `measured`.
 pub fn compare<const N: usize>(
     source: &str,
