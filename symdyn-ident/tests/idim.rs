@@ -185,6 +185,37 @@ fn a_gap_in_the_time_stamps_is_refused_not_interpolated() {
     }
 }
 
+/// Runs joined end to end without a gap in the time (a restart): the position jumps from one sample to the next,
+/// which is named with the times; the same run without the jump passes the check.
+#[test]
+fn a_position_that_jumps_is_named_not_filtered() {
+    let mut csv = String::from("t,q1,tau1\n");
+    for k in 0..8000 {
+        let t = k as f64 * 1e-3;
+        // Restarted at row 4001: the motion starts over from t = 0.
+        let (q, qd, qdd) = emps_motion(if k < 4000 { t } else { t - 4.0 + 0.3 });
+        csv.push_str(&format!("{t},{q},{}\n", emps_force(qd, qdd)));
+    }
+    let e = Record::parse_csv(&csv, "joined.csv", &Columns::standard(1)).expect_err("a jump");
+    match &e {
+        IdimError::Jump { signal, from, to, count, .. } => {
+            assert_eq!((signal.as_str(), *count), ("q1", 1), "{e}");
+            assert!((from - 3.999).abs() < 1e-9 && (to - 4.0).abs() < 1e-9, "{e}");
+        }
+        other => panic!("want a Jump error, got {other}"),
+    }
+    assert!(e.to_string().contains("`q1` jumps by") && e.to_string().contains("from t = 3.999 s to 4 s"), "{e}");
+    // Measurement noise of 1e-5 on a smooth run is no jump.
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let mut noisy = String::from("t,q1,tau1\n");
+    for k in 0..8000 {
+        let t = k as f64 * 1e-3;
+        let (q, qd, qdd) = emps_motion(t);
+        noisy.push_str(&format!("{t},{},{}\n", q + 1e-5 * standard_normal(&mut rng), emps_force(qd, qdd)));
+    }
+    Record::parse_csv(&noisy, "noisy.csv", &Columns::standard(1)).expect("noise is not a jump");
+}
+
 /// Two runs of a campaign identified together, each filtered on its own: a run at constant speed cannot tell the
 /// mass (no acceleration) nor Coulomb friction from the offset (one sign of the velocity) and alone is refused as
 /// rank deficient; with an accelerating run all four EMPS parameters come back, and the report counts both runs.

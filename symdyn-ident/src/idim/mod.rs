@@ -17,7 +17,9 @@
 //! Other names are given through [`Columns`] (the EMPS file's `t_s`, `q_meas_m`, `u_V`), and a torque measured as a
 //! voltage through a per-joint gain: the EMPS motor force is `35.15065188 N/V · u_V`. Other columns are ignored.
 //! A cell that is not a finite number is an error naming the line and the column; a time that does not increase is
-//! an error naming the row.
+//! an error naming the row; a position that jumps between two samples far beyond what the steps around it predict
+//! (a restart, an encoder fault, runs joined in one file) is an error naming the signal and the times
+//! ([`Record::check`]).
 //!
 //! # Method
 //!
@@ -260,6 +262,30 @@ pub enum IdimError {
         columns: Vec<String>,
         /// The robot's joints.
         joints: usize,
+    },
+    /// A position jumps between two samples, far beyond what the steps around it predict.
+    #[error(
+        "{input}: `{signal}` jumps by {} from t = {} s to {} s, where the steps on either side predict {} ({count} \
+         such jump{} in the file): a restart, an encoder fault or runs joined in one file; split the log there and \
+         identify the parts as runs (`identify_runs`, --data given once per run)",
+        significant(*step), microseconds(*from), microseconds(*to), significant(*predicted),
+        if *count == 1 { "" } else { "s" }
+    )]
+    Jump {
+        /// The data source.
+        input: String,
+        /// The position signal (`qj`).
+        signal: String,
+        /// The time stamp before the jump (s).
+        from: f64,
+        /// The time stamp after it (s).
+        to: f64,
+        /// The step (rad or m).
+        step: f64,
+        /// The step the neighbouring steps predict.
+        predicted: f64,
+        /// How many steps of this signal are jumps.
+        count: usize,
     },
     /// The time stamps have a gap too long to interpolate across.
     #[error(

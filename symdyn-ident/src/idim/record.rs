@@ -257,6 +257,56 @@ impl Record {
                 previous: self.time[k],
             });
         }
+        self.check_jumps()
+    }
+
+    /// A position that jumps between two samples: a restart, an encoder fault, or runs joined in one file. Each step
+    /// `Δq_k` is compared with what the steps on either side predict, `½ (v_{k−1} + v_{k+1}) Δt_k` (`v` the slopes
+    /// of the neighbouring steps): the step is a jump when the difference is more than [`JUMP_FACTOR`] times its
+    /// median over the record and more than `10⁻³` of the joint's range. Smooth motion, jittered time stamps and
+    /// measurement noise stay two orders of magnitude below (the Panda log: at most 142 times the median; the
+    /// EMPS runs: 69); the Panda run joined to itself end to end jumps by 3700 to 59000 times. The largest jump is
+    /// named, with how many there are.
+    fn check_jumps(&self) -> Result<(), IdimError> {
+        let n = self.len();
+        if n < 4 {
+            return Ok(());
+        }
+        let t = &self.time;
+        // Steps of more than 10 median steps are gaps, judged against the cutoff later ([`IdimError::Gap`]): a
+        // position may move any amount across one.
+        let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        let mid = steps.len() / 2;
+        let median_step = *steps.select_nth_unstable_by(mid, f64::total_cmp).1;
+        let gap = |k: usize| t[k + 1] - t[k] > 10.0 * median_step;
+        for (j, q) in self.q.iter().enumerate() {
+            let slope = |k: usize| (q[k + 1] - q[k]) / (t[k + 1] - t[k]);
+            let miss: Vec<f64> = (1..n - 2)
+                .map(|k| ((q[k + 1] - q[k]) - 0.5 * (slope(k - 1) + slope(k + 1)) * (t[k + 1] - t[k])).abs())
+                .collect();
+            let mut sorted = miss.clone();
+            let mid = sorted.len() / 2;
+            let median = *sorted.select_nth_unstable_by(mid, f64::total_cmp).1;
+            let (lo, hi) = q.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let floor = (JUMP_FACTOR * median).max(1e-3 * (hi - lo));
+            let jumps: Vec<usize> = (0..miss.len())
+                .filter(|&i| miss[i] > floor && hi > lo && !(gap(i) || gap(i + 1) || gap(i + 2)))
+                .collect();
+            // A jump also spoils the predictions of the steps beside it: those count with it.
+            let count = jumps.iter().enumerate().filter(|&(i, &k)| i == 0 || k > jumps[i - 1] + 2).count();
+            if let Some(&worst) = jumps.iter().max_by(|&&a, &&b| miss[a].total_cmp(&miss[b])) {
+                let k = worst + 1;
+                return Err(IdimError::Jump {
+                    input: self.source.clone(),
+                    signal: format!("q{}", j + 1),
+                    from: t[k],
+                    to: t[k + 1],
+                    step: q[k + 1] - q[k],
+                    predicted: 0.5 * (slope(k - 1) + slope(k + 1)) * (t[k + 1] - t[k]),
+                    count,
+                });
+            }
+        }
         Ok(())
     }
 
@@ -376,6 +426,10 @@ pub const MIN_SAMPLES: usize = 3;
 /// The largest magnitude a measured value may have: beyond it the sums of squares of the least squares overflow
 /// (`1e100² · 10⁷` rows is still finite); no physical signal in SI units comes near it.
 pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// How many times the median miss of the neighbours' prediction a position step must miss it by to be a jump
+/// ([`Record::check`]).
+pub const JUMP_FACTOR: f64 = 1000.0;
 
 /// The columns of a header that look like the signals of a joint beyond the robot's `joints`: `qK`, `qdK`, `tauK`
 /// with `K > joints` (the 7-joint Panda's `q7`, `tau7` given to a 6-joint robot).
