@@ -157,11 +157,15 @@ pub fn identify_runs<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let (last, check) = estimation_and_validation(last, validation, options.estimation_fraction)?;
     let grids = earlier.iter().chain(std::iter::once(&last)).map(uniform::<N>).collect::<Result<Vec<_>, _>>()?;
     let other = check.as_ref().map(uniform::<N>).transpose()?;
+    // The split parts are copies: gridded, they are not needed (a long log holds its samples several times over).
+    drop((last, check));
     let longest = grids.iter().max_by_key(|g| g.len()).expect("at least one run");
     let shortest = grids.iter().chain(other.as_ref()).map(Uniform::len).min().expect("at least one run");
     let choice = options.preprocess.choose_cutoff(longest, shortest)?;
-    let prepared =
-        grids.iter().map(|g| options.preprocess.run_with::<N>(g, choice.clone())).collect::<Result<Vec<_>, _>>()?;
+    let prepared = grids
+        .into_iter()
+        .map(|g| options.preprocess.run_with::<N>(&g, choice.clone()))
+        .collect::<Result<Vec<_>, _>>()?;
     let other = other.map(|o| options.preprocess.run_with::<N>(&o, choice)).transpose()?;
     let layout = Layout::new(model, &options.friction);
     let mut obs = Observation::build(model, &layout, &prepared[0]);

@@ -228,13 +228,16 @@ impl Preprocess {
             samples: keep.len(),
             runs: 1,
         };
+        // Sample-major, each signal's joint-major copy dropped as soon as it is converted (a long record).
+        let convert = |x: Vec<Vec<f64>>| by_sample(&x);
+        let (q, qd, qdd) = (convert(q), convert(qd), convert(qdd));
         Ok(Prepared {
             source: record.source.clone(),
             start: record.start,
             step: h,
-            q: by_sample(&q),
-            qd: by_sample(&qd),
-            qdd: by_sample(&qdd),
+            q,
+            qd,
+            qdd,
             tau: by_sample(&record.tau),
             keep,
             filter,
