@@ -139,7 +139,8 @@ pub use estimate::{EssentialOptions, Estimate, EstimateOptions, Weighting, estim
 pub use excitation::{Excitation, ExcitationOptions, FourierTrajectory, design_excitation};
 pub use payload::{Payload, PayloadIdentification, PayloadOptions, identify_payload};
 pub use pipeline::{
-    ConsistencyReport, Identification, IdentifyOptions, identify, identify_runs, prepare, prepare_both, simulate,
+    ConsistencyReport, Identification, IdentifyOptions, identify, identify_runs, prepare, prepare_both, prepare_runs,
+    simulate,
 };
 pub use preprocess::{Prepared, Preprocess, Preprocessing, Samples};
 pub use record::{Columns, LongestStep, Record, Uniform, Velocities};

@@ -109,7 +109,7 @@ fn uniform<const N: usize>(record: &Record) -> Result<Uniform, IdimError> {
 
 /// Preprocesses the estimation record and the validation record (if any) alike: without a given cutoff, the
 /// rule's is chosen once, from the estimation record's motion, with the range of the shorter of the two
-/// ([`Preprocess::choose_cutoff`]), and applied to both.
+/// ([`Preprocess::choose_cutoff`]), and applied to both. [`prepare_runs`] with one run.
 pub fn prepare_both<const N: usize>(
     estimation: &Record,
     validation: Option<&Record>,
@@ -117,14 +117,27 @@ pub fn prepare_both<const N: usize>(
 ) -> Result<(Prepared<N>, Option<Prepared<N>>), IdimError> {
     let first = uniform::<N>(estimation)?;
     let second = validation.map(uniform::<N>).transpose()?;
-    let shortest = second.as_ref().map_or(first.len(), |v| v.len().min(first.len()));
-    let choice = options.choose_cutoff(&first, shortest)?;
-    let first = options.run_with(&first, choice.clone())?;
-    let second = match second {
-        Some(v) => Some(options.run_with(&v, choice)?),
-        None => None,
+    let (mut prepared, other) = prepare_runs::<N>(vec![first], second, options)?;
+    Ok((prepared.remove(0), other))
+}
+
+/// Preprocesses estimation runs and a validation record (if any) alike, each on its own: without a given cutoff,
+/// the rule's is chosen once, from the motion of the longest run, with the range of the shortest record
+/// ([`Preprocess::choose_cutoff`]), and applied to all. Each grid is dropped once preprocessed.
+pub fn prepare_runs<const N: usize>(
+    runs: Vec<Uniform>,
+    validation: Option<Uniform>,
+    options: &Preprocess,
+) -> Result<(Vec<Prepared<N>>, Option<Prepared<N>>), IdimError> {
+    let Some(longest) = runs.iter().max_by_key(|g| g.len()) else {
+        return Err(IdimError::InvalidOption { option: "data", message: "no run to identify from".into() });
     };
-    Ok((first, second))
+    let shortest = runs.iter().chain(validation.as_ref()).map(Uniform::len).min().unwrap_or(0);
+    let choice = options.choose_cutoff(longest, shortest)?;
+    let prepared =
+        runs.into_iter().map(|g| options.run_with::<N>(&g, choice.clone())).collect::<Result<Vec<_>, _>>()?;
+    let other = validation.map(|v| options.run_with::<N>(&v, choice)).transpose()?;
+    Ok((prepared, other))
 }
 
 /// Identifies the base parameters of `model` and the friction of `options.friction` from `data`; validates on
@@ -159,14 +172,7 @@ pub fn identify_runs<M: RobotModel<N, B>, const N: usize, const B: usize>(
     let other = check.as_ref().map(uniform::<N>).transpose()?;
     // The split parts are copies: gridded, they are not needed (a long log holds its samples several times over).
     drop((last, check));
-    let longest = grids.iter().max_by_key(|g| g.len()).expect("at least one run");
-    let shortest = grids.iter().chain(other.as_ref()).map(Uniform::len).min().expect("at least one run");
-    let choice = options.preprocess.choose_cutoff(longest, shortest)?;
-    let prepared = grids
-        .into_iter()
-        .map(|g| options.preprocess.run_with::<N>(&g, choice.clone()))
-        .collect::<Result<Vec<_>, _>>()?;
-    let other = other.map(|o| options.preprocess.run_with::<N>(&o, choice)).transpose()?;
+    let (prepared, other) = prepare_runs::<N>(grids, other, &options.preprocess)?;
     let layout = Layout::new(model, &options.friction);
     let mut obs = Observation::build(model, &layout, &prepared[0]);
     for p in &prepared[1..] {
