@@ -14,7 +14,7 @@ use symdyn_model::RobotModel;
 
 #[path = "support/idim.rs"]
 mod support;
-use support::assert_within_one_percent;
+use support::{assert_within_one_percent, mean_and_spread};
 use symdyn_control::noise::standard_normal;
 
 /// An optimized excitation of the 3-DOF PUMA (few iterations: debug builds run the tests).
@@ -101,8 +101,7 @@ fn reported_standard_deviations_match_the_spread_over_noisy_repetitions() {
         values.push(id.estimate.values);
     }
     for (i, name) in Emps::BASE_PARAMETER_NAMES.iter().enumerate() {
-        let mean = values.iter().map(|v| v[i]).sum::<f64>() / reps as f64;
-        let spread = (values.iter().map(|v| (v[i] - mean).powi(2)).sum::<f64>() / (reps - 1) as f64).sqrt();
+        let (mean, spread) = mean_and_spread(&values, i);
         let reported = variances[i].sqrt();
         let ratio = spread / reported;
         assert!(

@@ -11,14 +11,15 @@ and then evaluate it, or be refused with a clear error of a kind that describes 
 - the file has several root links, or no links at all.
 Anything else fails the check: another error, a panic, a crash, a timeout, output that is not one JSON object.
 
-The evaluation, at one seeded random state per chain (a chain with a joint that moves no inertia is only counted:
-its mass matrix is singular and the generated evaluation stops, saying so, at the forward dynamics) (drive terms included): `symdyn eval --json` (the numeric
+The evaluation, at one seeded random state per chain, drive terms included: `symdyn eval --json` (the numeric
 spatial Newton-Euler recursion) against `symdyn eval --generated --json` (the generated functions on their
 expression graph, the compiled code's values): the inverse dynamics, the mass matrix, the gravity torques,
 `coriolis_matrix . qd` against the numeric C(q, qd) qd, the base regressor times the base parameters against the
 inverse dynamics (at qrd = qd, qrdd = qdd), and the forward dynamics at the generated inverse dynamics' torques
 against qdd (scored in torque space, H (qdd_gen - qdd), since the solve multiplies errors by H's condition number).
-Each is scored by its largest error relative to the largest entry of its reference; above TOLERANCE it fails.
+Each is scored by its largest error relative to the largest entry of its reference; above TOLERANCE it fails. A
+chain with a joint that moves no inertia is only counted: its mass matrix is singular, and the generated evaluation
+stops at the forward dynamics with an error that says so.
 
 Prints how the time of `gen` grows with the number of joints (median and largest wall time and peak memory per
 joint count) and the refusals by kind. Exit status 1 on any failure.
@@ -262,8 +263,8 @@ def main():
     print("\nrefused or not compared (a property of the file):")
     for kind, where in sorted(refusals.items()):
         files_refused = sorted({w.split(" --tip ")[0] for w in where})
-        print("  %s: %d chains in %d files (%s)" % (kind, len(where), len(files_refused),
-                                                    ", ".join(files_refused[:6]) + (", ..." if len(files_refused) > 6 else "")))
+        shown = ", ".join(files_refused[:6]) + (", ..." if len(files_refused) > 6 else "")
+        print("  %s: %d chains in %d files (%s)" % (kind, len(where), len(files_refused), shown))
     if failures:
         print("\nFAILED:")
         for where, detail in failures:

@@ -199,9 +199,17 @@ impl Record {
         self.time.is_empty()
     }
 
-    /// Checks the shapes, that every value is finite (naming the row and the column) and that the time increases
-    /// strictly (naming the row). Rows are counted from 1 after the header.
+    /// Checks the shapes, that every value is finite (naming the row and the column), that the time increases
+    /// strictly (naming the row) and that no position jumps between two samples ([`IdimError::Jump`]). Rows are
+    /// counted from 1 after the header. The constructors check; [`Record::uniform`] checks all but the jumps again
+    /// (a part of a checked record has none).
     pub fn check(&self) -> Result<(), IdimError> {
+        self.check_values()?;
+        self.check_jumps()
+    }
+
+    /// [`Record::check`] without the jumps.
+    fn check_values(&self) -> Result<(), IdimError> {
         let joints = self.joints();
         let signal_counts =
             [("torque signals", self.tau.len()), ("velocity signals", self.qd.as_ref().map_or(joints, Vec::len))];
@@ -257,7 +265,7 @@ impl Record {
                 previous: self.time[k],
             });
         }
-        self.check_jumps()
+        Ok(())
     }
 
     /// A position that jumps between two samples: a restart, an encoder fault, or runs joined in one file. Each step
@@ -280,18 +288,20 @@ impl Record {
         let median_step = *steps.select_nth_unstable_by(mid, f64::total_cmp).1;
         let gap = |k: usize| t[k + 1] - t[k] > 10.0 * median_step;
         for (j, q) in self.q.iter().enumerate() {
+            let (lo, hi) = q.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            if hi <= lo {
+                continue;
+            }
             let slope = |k: usize| (q[k + 1] - q[k]) / (t[k + 1] - t[k]);
-            let miss: Vec<f64> = (1..n - 2)
-                .map(|k| ((q[k + 1] - q[k]) - 0.5 * (slope(k - 1) + slope(k + 1)) * (t[k + 1] - t[k])).abs())
-                .collect();
+            // Step k as the steps on either side predict it; miss[i] is step i + 1's miss.
+            let predicted = |k: usize| 0.5 * (slope(k - 1) + slope(k + 1)) * (t[k + 1] - t[k]);
+            let miss: Vec<f64> = (1..n - 2).map(|k| (q[k + 1] - q[k] - predicted(k)).abs()).collect();
             let mut sorted = miss.clone();
             let mid = sorted.len() / 2;
             let median = *sorted.select_nth_unstable_by(mid, f64::total_cmp).1;
-            let (lo, hi) = q.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
             let floor = (JUMP_FACTOR * median).max(1e-3 * (hi - lo));
-            let jumps: Vec<usize> = (0..miss.len())
-                .filter(|&i| miss[i] > floor && hi > lo && !(gap(i) || gap(i + 1) || gap(i + 2)))
-                .collect();
+            let jumps: Vec<usize> =
+                (0..miss.len()).filter(|&i| miss[i] > floor && !(gap(i) || gap(i + 1) || gap(i + 2))).collect();
             // A jump also spoils the predictions of the steps beside it: those count with it.
             let count = jumps.iter().enumerate().filter(|&(i, &k)| i == 0 || k > jumps[i - 1] + 2).count();
             if let Some(&worst) = jumps.iter().max_by(|&&a, &&b| miss[a].total_cmp(&miss[b])) {
@@ -302,7 +312,7 @@ impl Record {
                     from: t[k],
                     to: t[k + 1],
                     step: q[k + 1] - q[k],
-                    predicted: 0.5 * (slope(k - 1) + slope(k + 1)) * (t[k + 1] - t[k]),
+                    predicted: predicted(k),
                     count,
                 });
             }
@@ -352,7 +362,7 @@ impl Record {
     /// the measured velocities for the positions when given, else the three-point derivative of the nonuniform
     /// samples (exact for parabolas). Interpolation never extrapolates: the grid ends at or before the last sample.
     pub fn uniform(&self) -> Result<Uniform, IdimError> {
-        self.check()?;
+        self.check_values()?;
         let n = self.len();
         if n < MIN_SAMPLES {
             return Err(IdimError::TooShort {

@@ -40,10 +40,7 @@ pub fn validate<M: RobotModel<N, B>, const N: usize, const B: usize>(
 }
 
 /// The validations of several runs as one: their samples one after the other, the errors over all of them.
-pub fn merge<const N: usize>(mut runs: Vec<Validation<N>>) -> Validation<N> {
-    if runs.len() == 1 {
-        return runs.remove(0);
-    }
+pub fn merge<const N: usize>(runs: Vec<Validation<N>>) -> Validation<N> {
     let source = runs.iter().map(|r| r.source.as_str()).collect::<Vec<_>>().join(" + ");
     let time: Vec<f64> = runs.iter().flat_map(|r| r.time.iter().copied()).collect();
     let measured: Vec<[f64; N]> = runs.iter().flat_map(|r| r.measured.iter().copied()).collect();

@@ -1,7 +1,7 @@
 // Each test crate that includes this file uses a different subset of its items.
 #![allow(dead_code)]
 //! Shared by the IDIM tests: a load on the last link as standard parameters, the check that identified values lie
-//! within 1 % of the truth, and the check of an identified load (the noise they add is
+//! within 1 % of the truth, the spread over repeated identifications, and the check of an identified load (the noise they add is
 //! `symdyn_control::noise::standard_normal`).
 
 use symdyn_ident::idim::payload::Payload;
@@ -60,4 +60,13 @@ pub fn assert_payload_within(p: &Payload, m: f64, c: [f64; 3], i_c: [f64; 3], to
         let got = inertia[a][a];
         assert!((got - i_c[a]).abs() <= tolerance * i_c[a], "I_c[{a}][{a}]: got {got}, want {}", i_c[a]);
     }
+}
+
+/// Over repeated identifications (`values[r]` the estimate of repetition `r`), parameter `i`'s mean and sample
+/// standard deviation: the spread that reported standard deviations are checked against.
+pub fn mean_and_spread(values: &[Vec<f64>], i: usize) -> (f64, f64) {
+    let reps = values.len() as f64;
+    let mean = values.iter().map(|v| v[i]).sum::<f64>() / reps;
+    let spread = (values.iter().map(|v| (v[i] - mean).powi(2)).sum::<f64>() / (reps - 1.0)).sqrt();
+    (mean, spread)
 }

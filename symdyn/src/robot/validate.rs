@@ -95,8 +95,10 @@ pub fn read_link_inertia(mass: f64, inertia_com: [[f64; 3]; 3]) -> Result<Vec<St
         ))
     })?;
     let own: f64 = moments.iter().map(|m| m.abs()).sum();
+    // Rounding, against the tensor's own scale but never below 1e-9 kg m².
+    let tol = 1e-9 * own.max(1.0);
     let lowest = moments.iter().copied().fold(f64::INFINITY, f64::min);
-    if lowest < -1e-9 * own.max(1.0) {
+    if lowest < -tol {
         return Err(InertiaFault::Tensor(format!(
             "the inertia tensor about the centre of mass has a negative principal moment: principal moments {}; a \
              physical body has none",
@@ -112,7 +114,6 @@ pub fn read_link_inertia(mass: f64, inertia_com: [[f64; 3]; 3]) -> Result<Vec<St
             triple(&moments)
         ));
     }
-    let tol = 1e-9 * trace.abs().max(1.0);
     for k in 0..3 {
         // The other two in axis order.
         let (o1, o2) = match k {
