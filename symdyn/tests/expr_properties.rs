@@ -126,8 +126,13 @@ proptest! {
         let sym = Var::symbol(0);
         let value = by.eval(&env);
         let direct = a.eval(&env.clone().with(VarKind::Symbol, &[value]));
-        let substituted = a.substitute(sym, &by).eval(&env);
-        let tol = 1e-9 * scale(&a, &env) * (1.0 + value.abs()).powi(4);
+        let expanded = a.substitute(sym, &by);
+        let substituted = expanded.eval(&env);
+        // Rounding is judged against the size of the terms summed: those of `a` at the value, and those of the
+        // expanded substitution, whose terms can be ten orders of magnitude above the sum they cancel to (`(C² − 1)⁷
+        // q̇²¹` from `x⁷` and `by = q̇³ (C² − 1)`: terms of 1e10 summing to 4e-6, exact symbolically, 2e-6 apart in
+        // floating point; the saved case in expr_properties.proptest-regressions).
+        let tol = (1e-9 * scale(&a, &env) * (1.0 + value.abs()).powi(4)).max(1e-12 * scale(&expanded, &env));
         prop_assert!((direct - substituted).abs() <= tol, "{direct} vs {substituted}");
     }
 }
